@@ -114,6 +114,9 @@ cv::Mat segment_hand(const cv::Mat& rgb, const std::array<Eigen::Vector2d, 21>& 
   label.setTo(cv::GC_FGD, sure);
 
   cv::Mat background_model, foreground_model;
+  // GrabCut seeds its colour models' k-means from OpenCV's thread-local generator: reset it so a
+  // view's mask does not depend on which thread segmented it or what ran there before.
+  cv::theRNG() = cv::RNG(0x9e3779b97f4a7c15ULL);
   cv::grabCut(bgr, label, cv::Rect(), background_model, foreground_model, options.iterations,
               cv::GC_INIT_WITH_MASK);
   cv::Mat hand = (label == cv::GC_FGD) | (label == cv::GC_PR_FGD);

@@ -17,11 +17,14 @@
 namespace hs {
 
 struct LandmarkGrabCutOptions {
+  // Defaults chosen by bench/segment_bench.cc (BENCHMARKS.md): a band about as wide as a finger
+  // and a tight background margin, because a wooden table's colours overlap skin's and GrabCut
+  // alone then fills the gaps between the fingers; 320 px is as good as 640 and 9x faster.
   double sure_width = 0.10;      // bone line width, in palm lengths, that is certainly hand
-  double probable_width = 0.55;  // band width, in palm lengths, that is probably hand
-  double margin = 0.6;           // beyond this distance (palm lengths) it is certainly background
-  int iterations = 5;
-  int max_side = 640;            // GrabCut runs on the hand's region scaled to at most this
+  double probable_width = 0.25;  // band width, in palm lengths, that is probably hand
+  double margin = 0.35;          // beyond this distance (palm lengths) it is certainly background
+  int iterations = 3;
+  int max_side = 320;            // GrabCut runs on the hand's region scaled to at most this
   void check() const;
 };
 

@@ -76,6 +76,21 @@ TEST(LandmarkGrabCut, RecoversADrawnHand) {
   EXPECT_LT(iou(skeleton, truth), score - 0.2);
 }
 
+TEST(LandmarkGrabCut, SameMaskWhateverRanBeforeOnTheThread) {
+  // A background whose colours overlap the skin's, so the colour models' k-means has several
+  // near-equal solutions and its seeding decides among them (as on a photo of a wooden table).
+  const auto landmarks = open_hand();
+  cv::Mat image, truth;
+  render(landmarks, image, truth);
+  cv::Mat table(image.size(), CV_8UC3);
+  cv::randn(table, cv::Scalar(200, 150, 120), cv::Scalar(30, 30, 30));
+  table.copyTo(image, ~truth);
+  const cv::Mat first = segment_hand(image, landmarks, LandmarkGrabCutOptions{});
+  cv::theRNG() = cv::RNG(777);  // as any other OpenCV call on this thread may leave it
+  const cv::Mat second = segment_hand(image, landmarks, LandmarkGrabCutOptions{});
+  EXPECT_EQ(cv::countNonZero(first != second), 0);
+}
+
 TEST(LandmarkGrabCut, RejectsBadInput) {
   cv::Mat image(100, 100, CV_8UC3, cv::Scalar(0));
   std::array<Eigen::Vector2d, 21> collapsed;

@@ -125,10 +125,10 @@ SplatCloud initial_splats(const Dataset& data, const std::vector<std::size_t>& f
     points.push_back(data.points[i]);
     colors.push_back(has_colour ? data.colors[i] : seen_rgb);
   }
-  if (points.size() < options.min_points) {
-    points.clear(), colors.clear();
-    random_points(data, frames, options.random_points, rng, points, colors);
-  }
+  if (points.size() < options.min_points) points.clear(), colors.clear();
+  // A hand has little texture, so SfM leaves few points on it: with masks the visual hull tops
+  // them up, or the hand would be drawn by a thousand large splats and carve to a sparse cloud.
+  if (points.empty() || masked) random_points(data, frames, options.random_points, rng, points, colors);
   const PointCloudAdaptor adaptor{points};
   KdTree tree(3, adaptor, nanoflann::KDTreeSingleIndexAdaptorParams(10));
   tree.buildIndex();

@@ -1,9 +1,10 @@
 // The splats training starts from (3DGS sec. 5.1): one isotropic splat per COLMAP point, its
-// size the mean distance to its 3 nearest neighbours, opacity 0.1, colour the point's; with
-// masks only the points inside every mask that sees them. With fewer than `min_points` points (a synthetic capture's true cameras come without any), random
-// points in the region the cameras look at instead; when masks are given only points inside
-// every training mask that sees them are kept (the visual hull), coloured from the first view
-// that sees them.
+// size the mean distance to its 3 nearest neighbours, opacity 0.1, colour the point's. With
+// masks only the points inside every mask that sees them (the visual hull) are kept, and random
+// points of the hull, coloured from the first view that sees them, top them up to
+// `random_points`. With fewer than `min_points` COLMAP points (a synthetic capture's true
+// cameras come without any) only random points: inside the hull with masks, else anywhere in
+// the region the cameras look at.
 #pragma once
 
 #include <cstdint>

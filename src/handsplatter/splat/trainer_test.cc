@@ -120,6 +120,21 @@ TEST(Init, MasksDropColmapPointsOffTheHand) {
   EXPECT_EQ(initial_splats(data, frames, options, rng).size(), 1200u);
 }
 
+TEST(Init, MasksTopUpColmapPointsOnTheHandWithHullPoints) {
+  // 1200 points at the scene's centre, which every mask covers: kept, then topped up.
+  Dataset data = ring_dataset(8, 40, 30, true);
+  for (int i = 0; i < 1200; ++i) data.points.emplace_back(0.001f * (i % 10), 0.f, 0.001f * (i / 10)), data.colors.push_back({9, 9, 9});
+  InitOptions options;
+  options.random_points = 2000;
+  std::mt19937_64 rng(1);
+  const SplatCloud s = initial_splats(data, training_frames(data, 0), options, rng);
+  ASSERT_EQ(s.size(), 2000u);
+  for (int i = 0; i < 1200; ++i) {
+    EXPECT_EQ(s.means[3 * i], data.points[i].x());
+    EXPECT_EQ(s.means[3 * i + 2], data.points[i].z());
+  }
+}
+
 TEST(Trainer, DeterministicForASeed) {
   const Dataset data = ring_dataset(8, 40, 30, false);
   TrainOptions options = quick_options();
