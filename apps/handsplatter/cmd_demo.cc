@@ -24,7 +24,7 @@ struct DemoArgs {
   // Smaller than a phone's photos so the whole demo stays within a few minutes on two cores.
   std::string size = "960x720";
   std::uint64_t seed = 1;
-  int iterations = 1500;
+  int iterations = 1000;
   MeasureArgs measure;
 };
 

@@ -23,6 +23,8 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
       ->group(poses)->check(CLI::IsMember({"auto", "exhaustive", "sequential"}))->capture_default_str();
   cmd.add_option("--sfm-max-size", o.colmap.max_image_size, "Long side of the images COLMAP's SIFT sees, px")
       ->group(poses)->capture_default_str();
+  cmd.add_option("--sfm-features", o.colmap.max_features, "Most SIFT features per image COLMAP keeps")
+      ->group(poses)->capture_default_str();
   cmd.add_option("--min-views", o.min_registered, "Fewest registered views to go on with")
       ->group(poses)->capture_default_str();
 
@@ -41,6 +43,8 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
   cmd.add_option("--masks", a.masks, "Folder of hand masks (same names as the photos, .png), e.g. from SAM-2")
       ->group(seg)->check(CLI::ExistingDirectory);
   cmd.add_option("--grabcut-iterations", o.grabcut.iterations, "GrabCut iterations")
+      ->group(seg)->capture_default_str();
+  cmd.add_option("--grabcut-size", o.grabcut.max_side, "GrabCut runs on the hand's region scaled to this long side, px")
       ->group(seg)->capture_default_str();
 
   auto* splats = "Splats";
@@ -75,8 +79,9 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
       ->group(joints)->capture_default_str();
   cmd.add_option("--huber-px", o.joints.robust.huber_px, "Robust: Huber loss scale, px")
       ->group(joints)->capture_default_str();
-  cmd.add_option("--refinement", a.refinement, "Default refinement: none or hillclimb")
-      ->group(joints)->check(CLI::IsMember({"none", "hillclimb"}))->capture_default_str();
+  cmd.add_option("--refinement", a.refinement,
+                 "Default refinement: none, hillclimb (the paper's) or fingerfit (each finger's joints refitted to the splat surface)")
+      ->group(joints)->check(CLI::IsMember({"none", "hillclimb", "fingerfit"}))->capture_default_str();
   cmd.add_flag("--no-hill-climb", a.no_hill_climb, "Same as --refinement none (the paper's control)")
       ->group(joints);
   cmd.add_option("--hc-radius", o.joints.hill_climb.radius, "Hill climbing: density radius r (hand lengths)")
@@ -88,6 +93,12 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
   cmd.add_option("--hc-directions", o.joints.hill_climb.directions, "Hill climbing: directions K")
       ->group(joints)->capture_default_str();
   cmd.add_option("--hc-min-density", o.joints.hill_climb.min_density, "Hill climbing: minimum density m")
+      ->group(joints)->capture_default_str();
+  cmd.add_option("--fit-search-radius", o.joints.finger_fit.search_radius,
+                 "Finger fit: cloud points this close to a finger take part (palm lengths)")
+      ->group(joints)->capture_default_str();
+  cmd.add_option("--fit-prior-sigma", o.joints.finger_fit.prior_sigma,
+                 "Finger fit: pull of each joint towards its landmark, as a sigma (palm lengths)")
       ->group(joints)->capture_default_str();
   cmd.add_option("--qc-max-reprojection", o.joints.qc.max_reprojection_px,
                  "QC: largest mean reprojection error of a joint, px")
@@ -118,8 +129,7 @@ MeasureOptions resolve_measure_options(const MeasureArgs& a) {
       a.model == "lite" ? hands::ModelComplexity::kLite : hands::ModelComplexity::kFull;
   o.recover = !a.no_recovery;
   o.triangulation = *triangulation_from_name(a.triangulation);
-  o.refinement = (a.no_hill_climb || a.refinement == "none") ? Refinement::kNone
-                                                             : Refinement::kHillClimb;
+  o.refinement = a.no_hill_climb ? Refinement::kNone : *refinement_from_name(a.refinement);
   o.definition = *angle_definition_from_name(a.definition);
   o.check();
   return o;

@@ -12,7 +12,19 @@ std::string_view triangulation_name(Triangulation method) {
 }
 
 std::string_view refinement_name(Refinement refinement) {
-  return refinement == Refinement::kNone ? "none" : "hillclimb";
+  switch (refinement) {
+    case Refinement::kNone: return "none";
+    case Refinement::kHillClimb: return "hillclimb";
+    case Refinement::kFingerFit: return "fingerfit";
+  }
+  return "none";
+}
+
+std::optional<Refinement> refinement_from_name(std::string_view name) {
+  for (Refinement r : {Refinement::kNone, Refinement::kHillClimb, Refinement::kFingerFit}) {
+    if (name == refinement_name(r)) return r;
+  }
+  return std::nullopt;
 }
 
 std::optional<Triangulation> triangulation_from_name(std::string_view name) {
@@ -80,11 +92,13 @@ HandEstimate estimate_hand(Triangulation triangulation, Refinement refinement,
   HandEstimate hand;
   hand.triangulation = triangulation;
   hand.refinement = refinement;
+  bool all_valid = true;
   for (int l = 0; l < 21; ++l) {
     PointEstimate& p = hand.points[l];
     p.triangulated = triangulation == Triangulation::kPaper
                          ? triangulate_paper(hand_points, views, observations[l], options.paper)
                          : triangulate_robust(views, observations[l], options.robust);
+    all_valid = all_valid && p.triangulated.valid;
     if (!p.triangulated.valid) {
       p.qc = p.triangulated.failure;
       continue;
@@ -94,6 +108,15 @@ HandEstimate estimate_hand(Triangulation triangulation, Refinement refinement,
       p.hill_climb = hill_climb(*field, p.position, options.hill_climb);
       p.position = p.hill_climb.position;
     }
+  }
+  if (refinement == Refinement::kFingerFit && all_valid) {
+    std::array<Eigen::Vector3d, 21> landmarks;
+    for (int l = 0; l < 21; ++l) landmarks[l] = hand.points[l].position;
+    const auto fitted = fit_finger_chains(hand_points, landmarks, options.finger_fit);
+    for (int l = 0; l < 21; ++l) hand.points[l].position = fitted[l];
+  }
+  for (PointEstimate& p : hand.points) {
+    if (!p.triangulated.valid) continue;
     p.mask_agreement = mask_agreement(p.position, p.triangulated.views_used, views, masks);
     const int used = static_cast<int>(p.triangulated.views_used.size());
     if (used < options.qc.min_views) {

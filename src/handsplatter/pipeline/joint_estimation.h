@@ -13,16 +13,20 @@
 #include <string_view>
 #include <vector>
 
+#include "handsplatter/reconstruct/finger_fit.h"
 #include "handsplatter/reconstruct/hill_climb.h"
 #include "handsplatter/reconstruct/triangulate.h"
 
 namespace hs {
 
 enum class Triangulation { kPaper, kRobust };
-enum class Refinement { kNone, kHillClimb };
+// kHillClimb: the paper's, across the finger; kFingerFit: each finger's chain refitted to the
+// cloud's surface (reconstruct/finger_fit.h), which also moves joints along the finger.
+enum class Refinement { kNone, kHillClimb, kFingerFit };
 std::string_view triangulation_name(Triangulation method);  // "paper", "robust"
-std::string_view refinement_name(Refinement refinement);    // "none", "hillclimb"
+std::string_view refinement_name(Refinement refinement);    // "none", "hillclimb", "fingerfit"
 std::optional<Triangulation> triangulation_from_name(std::string_view name);
+std::optional<Refinement> refinement_from_name(std::string_view name);
 
 // One view's landmarks (pixels in its camera) and the landmark model's presence score.
 struct ViewObservation {
@@ -42,6 +46,7 @@ struct JointEstimationOptions {
   PaperTriangulationOptions paper;
   RobustTriangulationOptions robust;
   HillClimbOptions hill_climb;
+  FingerFitOptions finger_fit;
   JointQcOptions qc;
 };
 
@@ -65,8 +70,8 @@ std::array<std::vector<LandmarkObservation>, 21> observations_by_landmark(
     const std::vector<ViewObservation>& views);
 
 // masks[k] may be empty (no mask for that view): it then takes no part in the mask check.
-// `field` is the hand cloud's density (needed for kHillClimb and kPaper: pass the carved cloud's
-// points too).
+// `field` is the hand cloud's density (needed for kHillClimb); kPaper and kFingerFit use the carved
+// cloud's points. kFingerFit refits only when all 21 points triangulated.
 HandEstimate estimate_hand(Triangulation triangulation, Refinement refinement,
                            const std::vector<PosedCamera>& views,
                            const std::array<std::vector<LandmarkObservation>, 21>& observations,

@@ -5,6 +5,7 @@
 #include <Eigen/Geometry>
 #include <cmath>
 #include <numbers>
+#include <optional>
 #include <random>
 
 #include "handsplatter/pipeline/angle_rows.h"
@@ -65,7 +66,9 @@ struct Scene {
   std::vector<PosedCamera> views = testing::ring_of_cameras(16, 450.0, 60.0);
   std::vector<ViewObservation> observations;
   std::vector<cv::Mat> masks = std::vector<cv::Mat>(16);
-  explicit Scene(double noise_px) {
+  // `observed` is what the landmark detector reports (default: the truth itself).
+  explicit Scene(double noise_px, std::optional<HandLandmarks3> observed = std::nullopt) {
+    const HandLandmarks3 seen = observed.value_or(truth);
     std::mt19937 rng(9);
     std::normal_distribution<double> noise(0, noise_px);
     for (int v = 0; v < 16; ++v) {
@@ -73,7 +76,7 @@ struct Scene {
       o.view = v;
       o.presence = 0.95;
       for (int l = 0; l < 21; ++l) {
-        o.pixels[l] = views[v].camera.img_from_cam(views[v].cam_from_world * truth[l]) +
+        o.pixels[l] = views[v].camera.img_from_cam(views[v].cam_from_world * seen[l]) +
                       Eigen::Vector2d(noise(rng), noise(rng));
       }
       observations.push_back(o);
@@ -131,6 +134,36 @@ TEST(JointEstimation, PaperTriangulationAndHillClimbRunOnTheCloud) {
   EXPECT_LT(paper_error, 8.0);
   EXPECT_LT(robust_error, 1.0);
   EXPECT_LT(robust_error, paper_error);
+}
+
+TEST(JointEstimation, FingerFitCorrectsLandmarksOffTheJoints) {
+  // MediaPipe's PIP and DIP sit a few mm proximal of the joints: 3 mm back along the bone.
+  HandLandmarks3 observed = flexed_hand(30, 45, 15);
+  for (int base : {5, 9, 13, 17}) {
+    for (int l : {base + 1, base + 2}) {
+      observed[l] -= 3.0 * (observed[l] - observed[proximal_landmark(l)]).normalized();
+    }
+  }
+  const Scene scene(0.5, observed);
+  const auto cloud = bone_cloud(scene.truth, 4);
+  const auto by_landmark = observations_by_landmark(scene.observations);
+  double error[2] = {0, 0};
+  int n = 0;
+  for (Refinement r : {Refinement::kNone, Refinement::kFingerFit}) {
+    const HandEstimate hand = estimate_hand(Triangulation::kRobust, r, scene.views, by_landmark,
+                                            scene.masks, cloud, nullptr, JointEstimationOptions{});
+    for (const auto& row : angle_rows(hand, AngleDefinition::kPaper, Handedness::kRight, "s1")) {
+      if (row.joint.finger == Finger::kThumb || row.joint.joint == Joint::kMCP) continue;
+      ASSERT_TRUE(row.angle_deg.has_value()) << row.qc;
+      EXPECT_EQ(row.method, r == Refinement::kNone ? "robust+none+paper" : "robust+fingerfit+paper");
+      const double truth = *joint_angle_deg(scene.truth, row.joint, AngleDefinition::kPaper, Handedness::kRight);
+      error[r == Refinement::kFingerFit] += std::abs(*row.angle_deg - truth);
+      n += r == Refinement::kFingerFit;
+    }
+  }
+  ASSERT_EQ(n, 8);
+  EXPECT_GT(error[0] / n, 3.0);  // the landmarks' own angles are off
+  EXPECT_LT(error[1] / n, 0.5 * error[0] / n);
 }
 
 TEST(JointEstimation, PoorCoverageIsExcludedWithAReason) {

@@ -36,6 +36,7 @@ void MeasureOptions::check() const {
   joints.paper.check();
   joints.robust.check();
   joints.hill_climb.check();
+  joints.finger_fit.check();
 }
 
 namespace {
@@ -108,6 +109,7 @@ std::string stage_poses(RunState& s, const std::string& upstream, const MeasureO
       {"transforms", path_digest(o.transforms)},
       {"matcher", static_cast<int>(o.colmap.matcher)},
       {"sift_max_size", o.colmap.max_image_size},
+      {"sift_features", o.colmap.max_features},
       {"camera_model", o.colmap.camera_model},
       {"min_registered", o.min_registered}};
   const std::string key = stage_key("poses", params, {upstream});
@@ -251,7 +253,8 @@ std::string stage_masks(RunState& s, const std::string& upstream, const MeasureO
                        {"sure", o.grabcut.sure_width},
                        {"probable", o.grabcut.probable_width},
                        {"margin", o.grabcut.margin},
-                       {"iterations", o.grabcut.iterations}};
+                       {"iterations", o.grabcut.iterations},
+                       {"max_side", o.grabcut.max_side}};
   const std::string key = stage_key("masks", params, {upstream});
   const std::size_t n = s.joint.registered.names.size();
   const bool reused = s.workspace.is_current("masks", key);
@@ -456,7 +459,7 @@ json stage_results(RunState& s, const std::string& upstream, const MeasureOption
   json estimates = json::object();
   HandEstimate default_estimate;
   for (Triangulation t : {Triangulation::kPaper, Triangulation::kRobust}) {
-    for (Refinement r : {Refinement::kNone, Refinement::kHillClimb}) {
+    for (Refinement r : {Refinement::kNone, Refinement::kHillClimb, Refinement::kFingerFit}) {
       const HandEstimate estimate = estimate_from_inputs(s.joint, t, r, field, o.joints);
       json points = json::array();
       for (const auto& p : estimate.points) points.push_back(point_json(p));
@@ -523,6 +526,10 @@ json options_json(const MeasureOptions& o) {
                           {"step", o.joints.hill_climb.step},
                           {"directions", o.joints.hill_climb.directions},
                           {"min_density", o.joints.hill_climb.min_density}}},
+          {"finger_fit", {{"search_radius", o.joints.finger_fit.search_radius},
+                          {"prior_sigma", o.joints.finger_fit.prior_sigma},
+                          {"huber", o.joints.finger_fit.huber},
+                          {"min_points_per_bone", o.joints.finger_fit.min_points_per_bone}}},
           {"qc", {{"max_reprojection_px", o.joints.qc.max_reprojection_px},
                   {"min_mask_agreement", o.joints.qc.min_mask_agreement},
                   {"min_views", o.joints.qc.min_views}}},

@@ -48,7 +48,9 @@ struct MeasureOptions {
   LandmarkGrabCutOptions grabcut;
   // Splats.
   std::optional<std::filesystem::path> splat_ply;
-  splat::TrainOptions train;
+  // 1000 steps: the joints come from the landmarks first, the cloud refines and checks them,
+  // and training is the slowest stage after COLMAP (BENCHMARKS.md, measure).
+  splat::TrainOptions train{.iterations = 1000};
   int train_size = 640;                // long side of the training images
   // Carving and joints.
   CarveOptions carve;

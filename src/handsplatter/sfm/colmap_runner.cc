@@ -10,6 +10,7 @@ namespace hs {
 
 void ColmapOptions::check() const {
   if (max_image_size < 100) throw UsageError("the SIFT image size cap is too small", "--sfm-max-size");
+  if (max_features < 100) throw UsageError("at least 100 SIFT features per image are needed", "--sfm-features");
   if (exhaustive_up_to < 2) throw UsageError("exhaustive_up_to must be at least 2", "colmap options");
 }
 
@@ -77,7 +78,8 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
                "--image_list_path", list.string(), "--ImageReader.single_camera", "1",
                "--ImageReader.camera_model", options.camera_model, "--SiftExtraction.use_gpu", "0",
                "--SiftExtraction.num_threads", threads, "--SiftExtraction.max_image_size",
-               std::to_string(options.max_image_size)});
+               std::to_string(options.max_image_size), "--SiftExtraction.max_num_features",
+               std::to_string(options.max_features)});
   const bool exhaustive =
       options.matcher == ColmapMatcher::kExhaustive ||
       (options.matcher == ColmapMatcher::kAuto &&

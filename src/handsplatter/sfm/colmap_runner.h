@@ -26,6 +26,9 @@ struct ColmapOptions {
   ColmapMatcher matcher = ColmapMatcher::kAuto;
   int exhaustive_up_to = 60;          // kAuto: exhaustive for at most this many images
   int max_image_size = 1600;          // SIFT on images capped at this many pixels per side
+  // COLMAP's own default is 8192; exhaustive matching costs grow with its square, and 2048 still
+  // registered every view of the synthetic captures (BENCHMARKS.md, measure).
+  int max_features = 2048;
   std::string camera_model = "SIMPLE_RADIAL";
   int threads = -1;                   // -1: COLMAP's default (all cores)
   void check() const;
