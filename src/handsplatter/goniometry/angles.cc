@@ -29,17 +29,13 @@ std::optional<AngleDefinition> angle_definition_from_name(std::string_view name)
   return std::nullopt;
 }
 
-std::optional<double> hinge_flexion_deg(const Eigen::Vector3d& u, const Eigen::Vector3d& v,
-                                        const Eigen::Vector3d& flexion_side) {
-  if (u.norm() < kTiny || v.norm() < kTiny) return std::nullopt;
-  const Eigen::Vector3d e1 = u.normalized();
-  const Eigen::Vector3d side = flexion_side - flexion_side.dot(e1) * e1;
-  if (side.norm() < 1e-9 * std::max(1.0, flexion_side.norm())) return std::nullopt;
-  const Eigen::Vector3d e2 = side.normalized();
-  const double along = v.dot(e1);
-  const double toward_side = v.dot(e2);
-  if (std::hypot(along, toward_side) < kTiny) return std::nullopt;  // v across the plane
-  return std::atan2(toward_side, along) * kDegreesPerRadian;
+std::optional<double> flexion_about_deg(const Eigen::Vector3d& u, const Eigen::Vector3d& v,
+                                        const Eigen::Vector3d& hinge_axis) {
+  if (hinge_axis.norm() < kTiny) return std::nullopt;
+  const Eigen::Vector3d h = hinge_axis.normalized();
+  const Eigen::Vector3d u_in_plane = u - u.dot(h) * h, v_in_plane = v - v.dot(h) * h;
+  if (u_in_plane.norm() < kTiny || v_in_plane.norm() < kTiny) return std::nullopt;
+  return std::atan2(u_in_plane.cross(v_in_plane).dot(h), u_in_plane.dot(v_in_plane)) * kDegreesPerRadian;
 }
 
 std::optional<Eigen::Vector3d> palmar_normal(const HandLandmarks3& p, Handedness hand) {
@@ -71,7 +67,16 @@ std::optional<double> joint_angle_deg(const HandLandmarks3& p, JointId joint,
     const double turn = proximal_bone.cross(distal_bone).dot(palmar->cross(proximal_bone));
     return turn < 0 ? -*angle : *angle;
   }
-  return hinge_flexion_deg(proximal_bone, distal_bone, *palmar);
+  // The hinge axis turns the finger toward the palm: metacarpal x palmar for the MCP. PIP and
+  // DIP hinge on the proximal phalanx's axis, which follows an abducted finger (the metacarpal's
+  // would not); it flips sign past 90 degrees of MCP flexion, so it is oriented by the MCP's.
+  const int mcp = j - (j - 1) % 4;
+  const Eigen::Vector3d mcp_axis = (p[mcp] - p[0]).cross(*palmar);
+  if (j == mcp) return flexion_about_deg(proximal_bone, distal_bone, mcp_axis);
+  Eigen::Vector3d axis = (p[mcp + 1] - p[mcp]).cross(*palmar);
+  if (axis.norm() < 1e-6 * (p[mcp + 1] - p[mcp]).norm()) axis = mcp_axis;
+  if (axis.dot(mcp_axis) < 0) axis = -axis;
+  return flexion_about_deg(proximal_bone, distal_bone, axis);
 }
 
 }  // namespace hs

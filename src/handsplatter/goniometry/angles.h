@@ -5,9 +5,11 @@
 //   consecutive bone vectors of the 21 points that meet at the joint. A finger's MCP uses the
 //   wrist point as the proximal end, as MediaPipe's skeleton does.
 // - kAnatomical: signed flexion, flexion positive, hyperextension negative (the neutral-zero
-//   method). A finger joint is a hinge whose flexion side is the palmar normal of the palm plane
-//   (wrist, index MCP, small MCP): the angle is measured in the plane spanned by the proximal
-//   bone and that normal, so abduction (the bend across it) is left out. A finger MCP's proximal
+//   method). A finger joint is a hinge turning the finger toward the palmar side of the palm
+//   plane (wrist, index MCP, small MCP): the angle is measured about the hinge axis, bone x
+//   palmar normal (the metacarpal for the MCP, the proximal phalanx for PIP and DIP), so
+//   abduction (the bend across it) is left out and a DIP stays positive in a fist, where the
+//   middle phalanx points into the palm. A finger MCP's proximal
 //   bone is the wrist -> MCP line, the only metacarpal direction the 21 points hold; measured
 //   against the rig's true metacarpals it reads about 3 degrees low, consistently from full
 //   extension to a fist (docs/ARCHITECTURE.md). The thumb flexes in its own plane, so its MCP and
@@ -26,12 +28,12 @@ enum class AngleDefinition { kPaper, kAnatomical };
 std::string_view angle_definition_name(AngleDefinition definition);  // "paper", "anatomical"
 std::optional<AngleDefinition> angle_definition_from_name(std::string_view name);
 
-// Flexion of a hinge from proximal bone `u` to distal bone `v`, in degrees, measured in the
-// plane spanned by `u` and `flexion_side` (the way the distal bone moves when the joint flexes),
-// positive toward `flexion_side`. Components of v across that plane are ignored. nullopt when the
-// bones or the side are degenerate (zero length, side parallel to u).
-std::optional<double> hinge_flexion_deg(const Eigen::Vector3d& u, const Eigen::Vector3d& v,
-                                        const Eigen::Vector3d& flexion_side);
+// Signed angle in degrees from proximal bone `u` to distal bone `v` about `hinge_axis`, both
+// projected onto the plane orthogonal to it (components along the axis are ignored); positive
+// for a right-handed turn about the axis. nullopt when the axis is zero or a bone is parallel to
+// it.
+std::optional<double> flexion_about_deg(const Eigen::Vector3d& u, const Eigen::Vector3d& v,
+                                        const Eigen::Vector3d& hinge_axis);
 
 // Unit normal of the palm plane (wrist, index MCP, small MCP), pointing out of the palm.
 // nullopt when the three points are collinear.

@@ -73,6 +73,17 @@ TEST(Angles, AnatomicalRecoversSetFlexionWithSign) {
   EXPECT_NEAR(anatomical(p, Finger::kThumb, Joint::kIP), -10, 1e-9);  // hyperextended
 }
 
+TEST(Angles, AnatomicalKeepsItsSignInAFist) {
+  // Past 90 degrees of MCP + PIP the middle phalanx points into the palm: the DIP's flexion must
+  // still read positive (a plane spanned by that bone and the palm normal would flip it).
+  SyntheticHand fist{.mcp = 80, .pip = 95, .dip = 60, .abduction = 5};
+  const HandLandmarks3 p = fist.points();
+  for (Finger f : {Finger::kIndex, Finger::kSmall}) {
+    EXPECT_NEAR(anatomical(p, f, Joint::kPIP), 95, 1e-9);
+    EXPECT_NEAR(anatomical(p, f, Joint::kDIP), 60, 1e-9);
+  }
+}
+
 TEST(Angles, AbductionBarelyMovesTheFlexion) {
   // 8 degrees of abduction: PIP and DIP are exact (their proximal bone abducts with them); the
   // MCP is measured against the wrist -> MCP line, so it reads atan(tan 35 / cos 8) = 35.26.
@@ -116,12 +127,13 @@ TEST(Angles, PaperAngleIsUnsignedAndUsesTheWristForMcp) {
 }
 
 TEST(Angles, HingeIgnoresAbductionAndRejectsDegenerateInput) {
-  // 30 degrees of flexion with a sideways component in the distal bone.
+  // 30 degrees of flexion about +x with a sideways component in the distal bone.
   const Eigen::Vector3d u(0, 1, 0);
   const Eigen::Vector3d v(0.4, std::cos(30 * kRad), std::sin(30 * kRad));
-  EXPECT_NEAR(*hinge_flexion_deg(u, v, {0, 0, 1}), 30, 1e-9);
-  EXPECT_FALSE(hinge_flexion_deg({0, 0, 0}, v, {0, 0, 1}).has_value());
-  EXPECT_FALSE(hinge_flexion_deg(u, v, {0, 2, 0}).has_value());  // side parallel to the bone
+  EXPECT_NEAR(*flexion_about_deg(u, v, {1, 0, 0}), 30, 1e-9);
+  EXPECT_NEAR(*flexion_about_deg(u, v, {-2, 0, 0}), -30, 1e-9);
+  EXPECT_FALSE(flexion_about_deg({0, 0, 0}, v, {1, 0, 0}).has_value());
+  EXPECT_FALSE(flexion_about_deg(u, v, {0, 2, 0}).has_value());  // axis along the bone
   EXPECT_FALSE(joint_angle_deg(SyntheticHand{}.points(), {Finger::kThumb, Joint::kCMC},
                                AngleDefinition::kAnatomical, Handedness::kRight)
                    .has_value());
