@@ -106,6 +106,9 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
   cmd.add_option("--qc-min-mask-agreement", o.joints.qc.min_mask_agreement,
                  "QC: share of its views in which a joint must fall inside the mask")
       ->group(joints)->capture_default_str();
+  cmd.add_option("--qc-min-view-share", o.joints.qc.min_view_share,
+                 "QC: share of the views that found the hand which must agree on a joint")
+      ->group(joints)->capture_default_str();
   cmd.add_option("--qc-min-views", o.joints.qc.min_views, "QC: fewest views behind a joint")
       ->group(joints)->capture_default_str();
 

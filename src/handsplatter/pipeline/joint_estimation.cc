@@ -41,6 +41,9 @@ void JointQcOptions::check() const {
     throw UsageError("the mask agreement must be in [0, 1]", "--qc-min-mask-agreement");
   }
   if (min_views < 2) throw UsageError("at least 2 views are needed", "--qc-min-views");
+  if (!(min_view_share >= 0 && min_view_share <= 1)) {
+    throw UsageError("the share of agreeing views must be in [0, 1]", "--qc-min-view-share");
+  }
 }
 
 std::array<std::vector<LandmarkObservation>, 21> observations_by_landmark(
@@ -115,13 +118,20 @@ HandEstimate estimate_hand(Triangulation triangulation, Refinement refinement,
     const auto fitted = fit_finger_chains(hand_points, landmarks, options.finger_fit);
     for (int l = 0; l < 21; ++l) hand.points[l].position = fitted[l];
   }
-  for (PointEstimate& p : hand.points) {
+  for (int l = 0; l < 21; ++l) {
+    PointEstimate& p = hand.points[l];
     if (!p.triangulated.valid) continue;
     p.mask_agreement = mask_agreement(p.position, p.triangulated.views_used, views, masks);
     const int used = static_cast<int>(p.triangulated.views_used.size());
+    const int observed = static_cast<int>(observations[l].size());
     if (used < options.qc.min_views) {
       p.qc = "supported by " + std::to_string(used) + " views (" +
              std::to_string(options.qc.min_views) + " needed: poor coverage)";
+    } else if (used < options.qc.min_view_share * observed) {
+      p.qc = "only " + std::to_string(used) + " of the " + std::to_string(observed) +
+             " views that found the hand agree on it (" +
+             std::to_string(static_cast<int>(std::lround(100 * options.qc.min_view_share))) +
+             "% needed: occluded or ambiguous)";
     } else if (p.triangulated.mean_reprojection_px > options.qc.max_reprojection_px) {
       p.qc = "reprojection error " + format_px(p.triangulated.mean_reprojection_px) +
              " px exceeds " + format_px(options.qc.max_reprojection_px) + " px (occluded?)";

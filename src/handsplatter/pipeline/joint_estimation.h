@@ -39,6 +39,10 @@ struct JointQcOptions {
   double max_reprojection_px = 12;  // mean over the views used (at the working image size)
   double min_mask_agreement = 0.5;  // share of the views used in which the point is in the mask
   int min_views = 3;
+  // Share of the views that found the hand which must agree on the point (be its inliers). A
+  // curled or hidden finger gets landmarks that disagree from view to view, and a handful that
+  // happen to agree give a confident wrong point (BENCHMARKS.md, accuracy: QC).
+  double min_view_share = 0.4;
   void check() const;
 };
 

@@ -180,6 +180,25 @@ TEST(JointEstimation, PoorCoverageIsExcludedWithAReason) {
   }
 }
 
+TEST(JointEstimation, PointFewViewsAgreeOnFailsQc) {
+  // Landmark 10 (middle PIP) lands somewhere else in 12 of the 16 views, as a hidden finger's
+  // does: the 4 that agree make a point, but not one to trust.
+  Scene scene(0.5);
+  std::mt19937 rng(21);
+  std::uniform_real_distribution<double> angle(0, 2 * std::numbers::pi), distance(40, 120);
+  for (int v = 4; v < 16; ++v) {
+    const double a = angle(rng), d = distance(rng);
+    scene.observations[v].pixels[10] += d * Eigen::Vector2d(std::cos(a), std::sin(a));
+  }
+  const auto hand = estimate_hand(Triangulation::kRobust, Refinement::kNone, scene.views,
+                                  observations_by_landmark(scene.observations), scene.masks, {},
+                                  nullptr, JointEstimationOptions{});
+  ASSERT_TRUE(hand.points[10].triangulated.valid);
+  EXPECT_TRUE(hand.points[10].excluded);
+  EXPECT_NE(hand.points[10].qc.find("agree"), std::string::npos) << hand.points[10].qc;
+  EXPECT_FALSE(hand.points[9].excluded) << hand.points[9].qc;
+}
+
 TEST(JointEstimation, PointOutsideTheMasksFailsQc) {
   Scene scene(0.5);
   for (int v = 0; v < 16; ++v) {

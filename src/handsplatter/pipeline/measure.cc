@@ -532,7 +532,8 @@ json options_json(const MeasureOptions& o) {
                           {"min_points_per_bone", o.joints.finger_fit.min_points_per_bone}}},
           {"qc", {{"max_reprojection_px", o.joints.qc.max_reprojection_px},
                   {"min_mask_agreement", o.joints.qc.min_mask_agreement},
-                  {"min_views", o.joints.qc.min_views}}},
+                  {"min_views", o.joints.qc.min_views},
+                  {"min_view_share", o.joints.qc.min_view_share}}},
           {"train", train_json(o)}};
 }
 
