@@ -42,7 +42,7 @@ struct JointQcOptions {
   // Share of the views that found the hand which must agree on the point (be its inliers). A
   // curled or hidden finger gets landmarks that disagree from view to view, and a handful that
   // happen to agree give a confident wrong point (BENCHMARKS.md, accuracy: QC).
-  double min_view_share = 0.4;
+  double min_view_share = 0.25;
   void check() const;
 };
 

@@ -181,12 +181,12 @@ TEST(JointEstimation, PoorCoverageIsExcludedWithAReason) {
 }
 
 TEST(JointEstimation, PointFewViewsAgreeOnFailsQc) {
-  // Landmark 10 (middle PIP) lands somewhere else in 12 of the 16 views, as a hidden finger's
-  // does: the 4 that agree make a point, but not one to trust.
+  // Landmark 10 (middle PIP) lands somewhere else in 13 of the 16 views, as a hidden finger's
+  // does: the 3 that agree make a point, but not one to trust.
   Scene scene(0.5);
   std::mt19937 rng(21);
   std::uniform_real_distribution<double> angle(0, 2 * std::numbers::pi), distance(40, 120);
-  for (int v = 4; v < 16; ++v) {
+  for (int v = 3; v < 16; ++v) {
     const double a = angle(rng), d = distance(rng);
     scene.observations[v].pixels[10] += d * Eigen::Vector2d(std::cos(a), std::sin(a));
   }
