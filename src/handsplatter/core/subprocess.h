@@ -1,4 +1,4 @@
-// Running an external tool (COLMAP, ffmpeg) the way a user would from a shell, with its output
+// Running an external tool (COLMAP) the way a user would from a shell, with its output
 // kept in a log file for when it fails.
 #pragma once
 
