@@ -105,10 +105,19 @@ TEST(Trainer, MasksMakeTheBackgroundTransparent) {
   EXPECT_LT(outside / n_out, 0.1);
 }
 
+// The masked ring scene with 1200 grey "COLMAP points" on a 10 x 120 grid at height y.
+Dataset ring_with_points(float spacing, float y) {
+  Dataset data = ring_dataset(8, 40, 30, true);
+  for (int i = 0; i < 1200; ++i) {
+    data.points.emplace_back(spacing * (i % 10), y, spacing * (i / 10));
+    data.colors.push_back({9, 9, 9});
+  }
+  return data;
+}
+
 TEST(Init, MasksDropColmapPointsOffTheHand) {
   // 1200 points high above the scene: every camera sees them outside its mask.
-  Dataset data = ring_dataset(8, 40, 30, true);
-  for (int i = 0; i < 1200; ++i) data.points.emplace_back(0.01f * (i % 10), 1.2f, 0.01f * (i / 10)), data.colors.push_back({9, 9, 9});
+  Dataset data = ring_with_points(0.01f, 1.2f);
   InitOptions options;
   options.random_points = 300;
   std::mt19937_64 rng(1);
@@ -122,8 +131,7 @@ TEST(Init, MasksDropColmapPointsOffTheHand) {
 
 TEST(Init, MasksTopUpColmapPointsOnTheHandWithHullPoints) {
   // 1200 points at the scene's centre, which every mask covers: kept, then topped up.
-  Dataset data = ring_dataset(8, 40, 30, true);
-  for (int i = 0; i < 1200; ++i) data.points.emplace_back(0.001f * (i % 10), 0.f, 0.001f * (i / 10)), data.colors.push_back({9, 9, 9});
+  const Dataset data = ring_with_points(0.001f, 0.f);
   InitOptions options;
   options.random_points = 2000;
   std::mt19937_64 rng(1);
