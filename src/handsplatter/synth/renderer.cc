@@ -24,8 +24,12 @@ constexpr double kRayOffsetMm = 0.05;
 constexpr double kSkinShadowSkipMm = 1.0;
 
 // Lighting (linear radiance units; an unshadowed white surface facing the key reads about 1).
-const Eigen::Vector3d kKeyPosition(-200.0, -150.0, 700.0);  // a ceiling lamp, a little aside
-constexpr double kKeyRadiusMm = 140.0;
+// A large diffuse ceiling lamp, a little aside: its 400 mm radius makes the shadows and the
+// shading across the fingers soft, as under an indoor ceiling panel or a window (a 140 mm lamp
+// gave harder shadows; MediaPipe's PIP/DIP/IP/tip median on the default capture went
+// 15.1 -> 13.7 px with the softer light, BENCHMARKS.md).
+const Eigen::Vector3d kKeyPosition(-200.0, -150.0, 700.0);
+constexpr double kKeyRadiusMm = 400.0;
 const Eigen::Vector3d kKeyColour(0.78, 0.74, 0.68);
 const Eigen::Vector3d kSkyColour(0.42, 0.44, 0.48);
 const Eigen::Vector3d kHorizonColour(0.36, 0.34, 0.31);
