@@ -27,7 +27,7 @@ constexpr double kSkinShadowSkipMm = 1.0;
 // A large diffuse ceiling lamp, a little aside: its 400 mm radius makes the shadows and the
 // shading across the fingers soft, as under an indoor ceiling panel or a window (a 140 mm lamp
 // gave harder shadows; MediaPipe's PIP/DIP/IP/tip median on the default capture went
-// 15.1 -> 13.7 px with the softer light, BENCHMARKS.md).
+// 15.1 -> 13.8 px with the softer light, BENCHMARKS.md).
 const Eigen::Vector3d kKeyPosition(-200.0, -150.0, 700.0);
 constexpr double kKeyRadiusMm = 400.0;
 const Eigen::Vector3d kKeyColour(0.78, 0.74, 0.68);
