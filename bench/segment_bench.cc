@@ -95,11 +95,12 @@ BENCHMARK(BM_LandmarkGrabCut)
     ->ArgNames({"side", "iterations", "band", "margin"})
     ->Args({640, 5, 55, 60})  // the first defaults
     ->Args({320, 3, 55, 60})
-    ->Args({640, 3, 25, 35})
-    ->Args({320, 3, 25, 35})  // the defaults
-    ->Args({320, 5, 25, 35})
-    ->Args({320, 3, 20, 30})
     ->Args({320, 3, 30, 35})
+    ->Args({320, 3, 25, 35})  // the defaults
+    ->Args({320, 3, 25, 30})
+    ->Args({320, 3, 20, 30})
+    ->Args({480, 3, 25, 30})
+    ->Args({320, 5, 25, 30})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1);
 
