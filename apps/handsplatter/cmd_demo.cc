@@ -80,9 +80,6 @@ void register_demo(CLI::App& app) {
       throw UsageError("size must look like 1280x960", "--size");
     }
     capture.subject = "demo";
-    // 2 x 2 samples per pixel (synth's default is 3 x 3): MediaPipe and COLMAP do as well on
-    // such photos (BENCHMARKS.md, synth) and they render in under half the time.
-    capture.samples_per_axis = 2;
     capture.validate();
     const std::filesystem::path out = args->out;
     const auto capture_dir = out / "capture";
