@@ -2,7 +2,7 @@
 # The accuracy benchmark: the whole pipeline (COLMAP, MediaPipe, masks, splats, joints, angles)
 # over a synthetic cohort, scored against the cohort's true angles.
 #
-#   bench/accuracy.sh OUT [--n 20] [--seed 7] [--size 960x720] [--samples 2] [-- MEASURE OPTIONS]
+#   bench/accuracy.sh OUT [--n 20] [--seed 7] [--size 960x720] [--samples 3] [-- MEASURE OPTIONS]
 #
 # OUT/cohort      the rendered cohort (reused when it is already there)
 # OUT/measure/S   one `measure` workspace per subject (re-runs reuse every unchanged stage)
@@ -18,7 +18,7 @@ HS=${HS:-build/handsplatter}
 usage() { echo "usage: bench/accuracy.sh OUT [--n N] [--seed S] [--size WxH] [--samples K] [-- MEASURE OPTIONS]" >&2; exit 2; }
 [[ $# -ge 1 ]] || usage
 OUT=$1; shift
-N=20 SEED=7 SIZE=960x720 SAMPLES=2
+N=20 SEED=7 SIZE=960x720 SAMPLES=3
 while [[ $# -gt 0 ]]; do
   case $1 in
     --n) N=$2; shift 2 ;;
