@@ -70,7 +70,7 @@ std::optional<double> joint_angle_deg(const HandLandmarks3& p, JointId joint,
   // The hinge axis turns the finger toward the palm: metacarpal x palmar for the MCP. PIP and
   // DIP hinge on the proximal phalanx's axis, which follows an abducted finger (the metacarpal's
   // would not); it flips sign past 90 degrees of MCP flexion, so it is oriented by the MCP's.
-  const int mcp = j - (j - 1) % 4;
+  const int mcp = *landmark_of({joint.finger, Joint::kMCP});
   const Eigen::Vector3d mcp_axis = (p[mcp] - p[0]).cross(*palmar);
   if (j == mcp) return flexion_about_deg(proximal_bone, distal_bone, mcp_axis);
   Eigen::Vector3d axis = (p[mcp + 1] - p[mcp]).cross(*palmar);
