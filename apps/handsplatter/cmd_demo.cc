@@ -100,7 +100,8 @@ void register_demo(CLI::App& app) {
     const nlohmann::json result = run_measure(capture_dir / "images", measure_dir, options);
     print_angle_table(result);
     print_comparison(capture_dir / "truth" / "angles.csv", measure_dir / "angles.csv");
-    log_info("demo: the measurement is in " + measure_dir.string() + ", the truth in " +
+    log_info("demo: the measurement is in " + measure_dir.string() + " (open " +
+             (measure_dir / "report.html").string() + " in a browser), the truth in " +
              (capture_dir / "truth").string());
   });
 }

@@ -20,7 +20,7 @@ void register_measure(CLI::App& app) {
   cmd->add_option("photos", args->photos, "Folder of photos of one hand (never written to)")
       ->required();
   cmd->add_option("--out,-o", args->out,
-                  "Workspace folder: stages, angles.csv, angles_all.csv, result.json, PLYs. "
+                  "Workspace folder: stages, angles.csv, angles_all.csv, result.json, report.html, PLYs. "
                   "Re-running skips stages whose inputs have not changed")
       ->required();
   add_measure_options(*cmd, *args);
@@ -32,7 +32,7 @@ void register_measure(CLI::App& app) {
     const MeasureOptions options = resolve_measure_options(*args);
     const nlohmann::json result = run_measure(args->photos, args->out, options);
     print_angle_table(result);
-    log_info("results in " + args->out + " (angles.csv, angles_all.csv, result.json)");
+    log_info("results in " + args->out + " (angles.csv, angles_all.csv, result.json, report.html)");
   });
 }
 

@@ -18,7 +18,9 @@
 #include "handsplatter/pipeline/ingest.h"
 #include "handsplatter/pipeline/joint_inputs.h"
 #include "handsplatter/pipeline/registered_views.h"
+#include "handsplatter/pipeline/report_figures.h"
 #include "handsplatter/pipeline/workspace.h"
+#include "handsplatter/report/measure_report.h"
 
 namespace hs {
 
@@ -69,6 +71,7 @@ struct RunState {
   JointInputs joint;                    // registered views, landmarks, masks, hand cloud
   std::vector<cv::Mat> images;          // undistorted RGB, one per registered view
   SplatCloud splats;
+  std::vector<ReportFigure> figures;     // for report.html, made with the results
   json timings = json::object();
   json reused = json::object();  // stage -> whether this run found it current and skipped it
   json stages = json::object();
@@ -486,6 +489,7 @@ json stage_results(RunState& s, const std::string& upstream, const MeasureOption
                                  : std::array<std::uint8_t, 3>{255, 0, 255});
   }
   write_point_ply(joints, colours, root / "joints.ply");
+  s.figures = report_figures(s.joint, s.images, default_estimate);
 
   json rows = json::array();
   for (const auto& r : default_rows) rows.push_back(row_json(r));
@@ -573,6 +577,7 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   result["stages_reused"] = s.reused;
   result["options"] = options_json(options);
   write_text_atomic(out_abs / "result.json", result.dump(2) + "\n");
+  write_text_atomic(out_abs / "report.html", measure_report_html(result, s.figures));
   return result;
 }
 

@@ -42,13 +42,22 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
   const nlohmann::json result = run_measure(photos, out, quick_options());
 
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(photos), {}), photos_before);
-  for (const char* file : {"angles.csv", "angles_all.csv", "result.json", "joints.ply"}) {
+  for (const char* file : {"angles.csv", "angles_all.csv", "result.json", "joints.ply", "report.html"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
   for (const auto& entry : std::filesystem::directory_iterator(out)) {
     EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos);
   }
   EXPECT_EQ(result["hand"], "left");  // the capture's hand, from MediaPipe's vote
+  std::ifstream report_file(out / "report.html");
+  const std::string report((std::istreambuf_iterator<char>(report_file)), {});
+  EXPECT_NE(report.find(" of 14 joints measured"), std::string::npos);
+  std::size_t figures = 0;
+  for (auto at = report.find("data:image/jpeg"); at != std::string::npos;
+       at = report.find("data:image/jpeg", at + 1)) {
+    ++figures;
+  }
+  EXPECT_EQ(figures, 3u) << "the first, middle and last view with a hand";
   EXPECT_EQ(result["stages"]["poses"]["registered"], 24);
   EXPECT_GE(result["stages"]["landmarks"]["detected"].get<int>() +
                 result["stages"]["landmarks"]["recovered_from_neighbours"].get<int>() +

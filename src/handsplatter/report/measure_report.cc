@@ -1,0 +1,187 @@
+#include "handsplatter/report/measure_report.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <sstream>
+#include <vector>
+
+#include "handsplatter/report/html.h"
+
+namespace hs {
+namespace {
+
+using nlohmann::json;
+
+constexpr const char* kStyle = R"(
+body { font-family: system-ui, sans-serif; margin: 2em auto; max-width: 60em; color: #222; }
+h1 { font-size: 1.5em; } h2 { font-size: 1.2em; margin-top: 1.6em; }
+table { border-collapse: collapse; margin: 0.5em 0; }
+th, td { border-bottom: 1px solid #ccc; padding: 0.25em 0.8em; text-align: left; }
+td.num { text-align: right; font-variant-numeric: tabular-nums; }
+tr.excluded td { color: #a00; }
+.note { color: #555; font-size: 0.9em; }
+figure { display: inline-block; margin: 0.5em; vertical-align: top; max-width: 28em; }
+figure img { max-width: 100%; border: 1px solid #ccc; }
+pre { background: #f5f5f5; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }
+)";
+
+std::string text_of(const json& j, const char* key) {
+  if (!j.is_object() || !j.contains(key)) return "";
+  const json& v = j[key];
+  return v.is_string() ? v.get<std::string>() : v.dump();
+}
+
+std::string fixed(double value, int decimals) {
+  char buffer[64];
+  std::snprintf(buffer, sizeof buffer, "%.*f", decimals, value);
+  return buffer;
+}
+
+std::string definition_sentence(const std::string& method) {
+  if (method.ends_with("+anatomical")) {
+    return "Angles are signed flexion (neutral-zero method): 0&deg; is straight, flexion is "
+           "positive, hyperextension negative; finger MCPs are measured against the palm.";
+  }
+  if (method.ends_with("+paper")) {
+    return "Angles are the unsigned angle between consecutive bones (0&deg; straight), as in the "
+           "HandSplatter paper; hyperextension reads as positive.";
+  }
+  return "";
+}
+
+void angles_section(std::ostringstream& out, const json& result) {
+  out << "<h2>Joint angles</h2>\n";
+  const std::string method = text_of(result, "default_method");
+  if (!method.empty()) {
+    out << "<p>Method <code>" << html_escape(method) << "</code>. " << definition_sentence(method)
+        << " Every method's angles are in <code>angles_all.csv</code>.</p>\n";
+  }
+  if (!result.contains("angles") || !result["angles"].is_array()) return;
+  int measured = 0, total = 0;
+  std::ostringstream rows;
+  for (const json& row : result["angles"]) {
+    ++total;
+    const bool has_angle = row.contains("angle_deg") && row["angle_deg"].is_number();
+    if (has_angle) ++measured;
+    rows << "<tr" << (has_angle ? "" : " class=\"excluded\"") << "><td>"
+         << html_escape(text_of(row, "finger")) << "</td><td>" << html_escape(text_of(row, "joint"))
+         << "</td><td class=\"num\">"
+         << (has_angle ? fixed(row["angle_deg"].get<double>(), 1) + "&deg;" : "not measured")
+         << "</td><td class=\"num\">" << html_escape(text_of(row, "views")) << "</td><td>"
+         << html_escape(text_of(row, "qc")) << "</td></tr>\n";
+  }
+  out << "<p><b>" << measured << " of " << total << " joints measured.</b>"
+      << (measured < total ? " A joint that failed quality control has no angle and the reason "
+                             "instead: no number is better than a wrong one."
+                           : "")
+      << "</p>\n<table>\n<tr><th>finger</th><th>joint</th><th>angle</th><th>views</th>"
+         "<th>quality control</th></tr>\n"
+      << rows.str() << "</table>\n";
+}
+
+void views_section(std::ostringstream& out, const json& result) {
+  out << "<h2>Photos and views</h2>\n<ul>\n";
+  const json stages = result.value("stages", json::object());
+  if (stages.contains("poses")) {
+    const json& p = stages["poses"];
+    out << "<li>Camera poses (" << html_escape(text_of(p, "source")) << "): "
+        << html_escape(text_of(p, "registered")) << " of " << html_escape(text_of(p, "total"))
+        << " photos registered.</li>\n";
+  }
+  if (stages.contains("landmarks")) {
+    const json& l = stages["landmarks"];
+    out << "<li>Hand landmarks: found by MediaPipe in " << html_escape(text_of(l, "detected"))
+        << " of " << html_escape(text_of(l, "views")) << " views, recovered in "
+        << html_escape(text_of(l, "recovered_from_neighbours")) << " from neighbouring views and "
+        << html_escape(text_of(l, "recovered_from_projection"))
+        << " from the other views' hand.</li>\n";
+  }
+  if (stages.contains("masks")) {
+    const json& m = stages["masks"];
+    out << "<li>Hand masks: " << html_escape(text_of(m, "views_with_mask")) << " of "
+        << html_escape(text_of(m, "views")) << " views.</li>\n";
+  }
+  if (stages.contains("cloud")) {
+    const json& c = stages["cloud"];
+    out << "<li>Hand point cloud: " << html_escape(text_of(c, "points")) << " of "
+        << html_escape(text_of(c, "splats")) << " Gaussian splats inside the masks.</li>\n";
+  }
+  out << "</ul>\n";
+  const json skipped = result.value("skipped_photos", json::array());
+  if (skipped.is_array() && !skipped.empty()) {
+    out << "<p>Files skipped in the photo folder:</p>\n<ul>\n";
+    for (const json& s : skipped) out << "<li>" << html_escape(s.is_string() ? s.get<std::string>() : s.dump()) << "</li>\n";
+    out << "</ul>\n";
+  }
+}
+
+void figures_section(std::ostringstream& out, const std::vector<ReportFigure>& figures) {
+  if (figures.empty()) return;
+  out << "<h2>The measurement on the photos</h2>\n<p class=\"note\">Cyan: the hand mask's "
+         "outline. Yellow: MediaPipe's landmarks in that photo. Green: the measured joints, "
+         "projected back; red crosses: joints that failed quality control.</p>\n";
+  for (const auto& f : figures) {
+    out << "<figure><img alt=\"" << html_escape(f.title) << "\" src=\"" << jpeg_data_uri(f.image_rgb)
+        << "\"><figcaption><b>" << html_escape(f.title) << "</b> " << html_escape(f.caption)
+        << "</figcaption></figure>\n";
+  }
+}
+
+void run_section(std::ostringstream& out, const json& result) {
+  out << "<h2>How this was measured</h2>\n";
+  if (result.contains("photos")) {
+    out << "<p>Photos: <code>" << html_escape(text_of(result, "photos")) << "</code>.</p>\n";
+  }
+  const json timings = result.value("timings_s", json::object());
+  const json reused = result.value("stages_reused", json::object());
+  if (timings.is_object() && !timings.empty()) {
+    double total = 0;
+    out << "<table>\n<tr><th>stage</th><th>seconds</th><th></th></tr>\n";
+    std::vector<std::string> order = {"images", "poses", "landmarks", "masks",
+                                      "splats", "cloud", "joints_and_angles"};
+    for (const auto& [stage, seconds] : timings.items()) {
+      if (std::find(order.begin(), order.end(), stage) == order.end()) order.push_back(stage);
+    }
+    for (const std::string& stage : order) {
+      if (!timings.contains(stage) || !timings[stage].is_number()) continue;
+      const json& seconds = timings[stage];
+      total += seconds.get<double>();
+      const bool was_reused = reused.is_object() && reused.value(stage, false);
+      out << "<tr><td>" << html_escape(stage) << "</td><td class=\"num\">"
+          << fixed(seconds.get<double>(), 1) << "</td><td>"
+          << (was_reused ? "reused from an earlier run" : "") << "</td></tr>\n";
+    }
+    out << "<tr><td><b>total</b></td><td class=\"num\"><b>" << fixed(total, 1)
+        << "</b></td><td></td></tr>\n</table>\n";
+  }
+  if (result.contains("options")) {
+    out << "<details><summary>Every parameter</summary><pre>"
+        << html_escape(result["options"].dump(2)) << "</pre></details>\n";
+  }
+}
+
+}  // namespace
+
+std::string measure_report_html(const json& result, const std::vector<ReportFigure>& figures) {
+  const std::string subject = text_of(result, "subject");
+  const std::string hand = text_of(result, "hand");
+  std::ostringstream out;
+  out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
+      << "HandSplatter: " << html_escape(subject) << "</title>\n<style>" << kStyle
+      << "</style>\n</head>\n<body>\n<h1>HandSplatter measurement: " << html_escape(subject)
+      << "</h1>\n";
+  if (!hand.empty()) {
+    out << "<p>" << html_escape(hand) << " hand"
+        << (text_of(result, "hand_source") == "mediapipe" ? " (as MediaPipe saw it)" : "")
+        << ".</p>\n";
+  }
+  angles_section(out, result);
+  figures_section(out, figures);
+  views_section(out, result);
+  run_section(out, result);
+  out << "<p class=\"note\">Made by HandSplatter from photos alone. A research tool: check the "
+         "pictures above before relying on a number.</p>\n</body>\n</html>\n";
+  return out.str();
+}
+
+}  // namespace hs

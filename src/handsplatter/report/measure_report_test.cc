@@ -1,0 +1,61 @@
+#include "handsplatter/report/measure_report.h"
+
+#include <gtest/gtest.h>
+
+namespace hs {
+namespace {
+
+using nlohmann::json;
+
+json example_result() {
+  return {
+      {"subject", "<script>alert(1)</script>"},
+      {"hand", "left"},
+      {"hand_source", "option"},
+      {"default_method", "robust+none+anatomical"},
+      {"angles",
+       {{{"finger", "index"}, {"joint", "PIP"}, {"angle_deg", 23.456}, {"views", 16}, {"qc", "ok"}},
+        {{"finger", "small"}, {"joint", "DIP"}, {"angle_deg", nullptr}, {"views", 3},
+         {"qc", "seen in 3 of 24 views"}}}},
+      {"stages", {{"poses", {{"source", "colmap"}, {"registered", 22}, {"total", 24}}}}},
+      {"skipped_photos", {"notes.txt: not an image file"}},
+      {"timings_s", {{"poses", 61.2}, {"splats", 40.0}, {"cloud", 2.0}}},
+      {"stages_reused", {{"poses", true}, {"splats", false}}},
+      {"options", {{"max_size", 1280}}}};
+}
+
+TEST(MeasureReport, ListsAnglesAndGivesTheReasonForAnExcludedJoint) {
+  const std::string html = measure_report_html(example_result(), {});
+  EXPECT_NE(html.find("1 of 2 joints measured"), std::string::npos);
+  EXPECT_NE(html.find("23.5&deg;"), std::string::npos);
+  EXPECT_NE(html.find("not measured"), std::string::npos);
+  EXPECT_NE(html.find("seen in 3 of 24 views"), std::string::npos);
+  EXPECT_NE(html.find("signed flexion"), std::string::npos);
+  EXPECT_NE(html.find("22 of 24 photos registered"), std::string::npos);
+  EXPECT_NE(html.find("notes.txt: not an image file"), std::string::npos);
+  EXPECT_NE(html.find("reused from an earlier run"), std::string::npos);
+  EXPECT_NE(html.find("103.2"), std::string::npos) << "total of the stage times";
+  EXPECT_LT(html.find("<td>splats"), html.find("<td>cloud")) << "stages in the pipeline's order";
+}
+
+TEST(MeasureReport, EscapesWhatCameFromTheUser) {
+  const std::string html = measure_report_html(example_result(), {});
+  EXPECT_EQ(html.find("<script>"), std::string::npos);
+  EXPECT_NE(html.find("&lt;script&gt;alert(1)&lt;/script&gt;"), std::string::npos);
+}
+
+TEST(MeasureReport, EmbedsFigures) {
+  ReportFigure figure{"view_000.png", "palmar", cv::Mat(20, 30, CV_8UC3, cv::Scalar(9, 9, 9))};
+  const std::string html = measure_report_html(example_result(), {figure});
+  EXPECT_NE(html.find("src=\"data:image/jpeg;base64,/9j/"), std::string::npos);
+  EXPECT_NE(html.find("palmar"), std::string::npos);
+}
+
+TEST(MeasureReport, SurvivesAResultWithFieldsMissingOrOfTheWrongType) {
+  EXPECT_NE(measure_report_html(json::object(), {}).find("</html>"), std::string::npos);
+  json odd = {{"angles", {{{"finger", 3}, {"angle_deg", "x"}}}}, {"stages", 5}, {"timings_s", 2}};
+  EXPECT_NO_THROW(measure_report_html(odd, {}));
+}
+
+}  // namespace
+}  // namespace hs
