@@ -9,12 +9,20 @@ distance (pixels, scaled to a 1280-pixel-wide image) between MediaPipe's landmar
 capture's truth (truth/landmarks2d.json), in three groups: PIP/DIP/thumb IP/tips (whose
 definitions agree), and wrist and MCPs (whose definitions differ: MediaPipe's wrist sits ~3 cm
 and its MCPs ~1 cm distal of the rig's joints). Only landmarks the truth marks as not occluded
-count. Uses only the standard library.
+count. Then, per landmark, the median offset along its bone (MediaPipe minus truth, in the
+image, + distal) and across it, and the group median once each landmark's median offset along
+the bone is taken out: how much of the error is a steady difference of joint definitions rather
+than scatter. Uses only the standard library.
 """
 import json
+import math
 import os
 import statistics
 import sys
+
+NAMES = ["wrist", "thumb_cmc", "thumb_mcp", "thumb_ip", "thumb_tip"] + [
+    f"{finger}_{joint}" for finger in ("index", "middle", "ring", "small")
+    for joint in ("mcp", "pip", "dip", "tip")]
 
 GROUPS = {
     "pip_dip_ip_tip": [3, 4, 6, 7, 8, 10, 11, 12, 14, 15, 16, 18, 19, 20],
@@ -32,6 +40,7 @@ def main():
     found = 0
     total = 0
     errors = {g: [] for g in GROUPS}
+    offsets = {i: [] for i in GROUPS["pip_dip_ip_tip"]}  # (along, across) per landmark
     per_view = []
     for line in open(oracle_path):
         result = json.loads(line)
@@ -58,6 +67,12 @@ def main():
                 errors[group].append(e)
                 if group == "pip_dip_ip_tip":
                     view_err.append(e)
+                    parent = views[name]["landmarks"][i - 1]["xy"]
+                    if parent is not None:
+                        bx, by = t["xy"][0] - parent[0], t["xy"][1] - parent[1]
+                        length = math.hypot(bx, by) or 1.0
+                        offsets[i].append((scale * (dx * bx + dy * by) / length,
+                                           scale * (dy * bx - dx * by) / length))
         per_view.append((name, views[name]["arc_deg"],
                          statistics.median(view_err) if view_err else float("nan")))
     for name, arc, err in per_view:
@@ -66,6 +81,19 @@ def main():
     for group, values in errors.items():
         if values:
             print(f"{group}: median {statistics.median(values):.1f} px (n={len(values)}, at 1280 px width)")
+    steady_removed = []
+    for i, pairs in offsets.items():
+        if not pairs:
+            continue
+        along = statistics.median(a for a, _ in pairs)
+        across = statistics.median(c for _, c in pairs)
+        left = [math.hypot(a - along, c) for a, c in pairs]
+        steady_removed += left
+        print(f"  {NAMES[i]:11s} n={len(pairs):2d}  along the bone {along:+6.1f} px  across {across:+6.1f} px"
+              f"  error with the along offset taken out {statistics.median(left):5.1f} px")
+    if steady_removed:
+        print(f"pip_dip_ip_tip with each landmark's median offset along its bone taken out: "
+              f"median {statistics.median(steady_removed):.1f} px (n={len(steady_removed)})")
 
 
 if __name__ == "__main__":
