@@ -44,6 +44,29 @@ SkinMaterial::SkinMaterial(const HandScene& scene)
       bones_.push_back({J[first + k], J[first + k + 1], kind});
     }
   }
+  // Each fingertip's end: the farthest skin point along its distal bone among the vertices
+  // nearest that bone.
+  for (const auto& v : scene.bind_positions) {
+    const Eigen::Vector3d p = v.cast<double>();
+    double nearest = 1e300;
+    Bone* owner = nullptr;
+    for (Bone& b : bones_) {
+      const Eigen::Vector3d axis = b.to - b.from;
+      const double t = std::clamp((p - b.from).dot(axis) / axis.squaredNorm(), 0.0, 1.0);
+      const double d = (p - (b.from + t * axis)).squaredNorm();
+      if (d < nearest) {
+        nearest = d;
+        owner = &b;
+      }
+    }
+    if (owner && owner->kind == 3) {
+      owner->skin_end = std::max(owner->skin_end,
+                                 (p - owner->from).dot((owner->to - owner->from).normalized()));
+    }
+  }
+  for (Bone& b : bones_) {
+    if (b.kind == 3) b.skin_end = std::max(b.skin_end, (b.to - b.from).norm());
+  }
   palm_origin_ = 0.5 * (J[5] + J[20]);
   palm_distal_ = (J[11] - J[10]).normalized();
   palm_radial_ = (J[6] - J[21]);
@@ -130,11 +153,14 @@ SurfaceSample SkinMaterial::at(const Eigen::Vector3d& p) const {
                                               2.0 * value_noise(q / 2.0, seed_ + 14));
     albedo *= 1.0 - patch * smoothstep(-0.2, -0.6, palmar_side) * (0.10 + 0.12 * lines);
   }
-  // Nails: the dorsal distal two thirds of each distal phalanx.
-  if (bone->kind == 3 && t_best > 0.35 && palmar_side < -0.35) {
-    const double edge = smoothstep(0.35, 0.45, t_best) * smoothstep(-0.35, -0.55, palmar_side);
+  // Nails: the nail plate covers the dorsal distal half of the fingertip, from its fold (about
+  // half way from the DIP to the skin's end, as on real fingers) to a thin white free edge.
+  const double tip_fraction =
+      bone->kind == 3 ? std::max(0.0, (p - bone->from).dot(axis)) / bone->skin_end : 0.0;
+  if (bone->kind == 3 && tip_fraction > 0.44 && palmar_side < -0.35) {
+    const double edge = smoothstep(0.44, 0.50, tip_fraction) * smoothstep(-0.35, -0.55, palmar_side);
     Eigen::Vector3d nail = 0.55 * srgb(238, 196, 188) + 0.45 * base_;
-    if (t_best > 0.92) nail = srgb(242, 232, 222);  // free edge
+    if (tip_fraction > 0.93) nail = srgb(242, 232, 222);  // free edge
     albedo = (1.0 - edge) * albedo + edge * nail;
     s.specular = 0.035 + 0.10 * edge;
     s.shininess = 18.0 + 60.0 * edge;

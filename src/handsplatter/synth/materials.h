@@ -35,6 +35,9 @@ class SkinMaterial {
   struct Bone {
     Eigen::Vector3d from, to;
     int kind;  // 0 metacarpal/palm, 1 proximal, 2 middle, 3 distal (carries the nail)
+    // Distal bones: mm from `from` (DIP, thumb IP) along the bone to the fingertip's skin end,
+    // which lies well beyond the rig's tip node.
+    double skin_end = 0;
   };
   // The three main palm creases, as distance (mm) from p to the nearest one.
   double palm_crease_distance(const Eigen::Vector3d& p) const;
