@@ -29,6 +29,10 @@ std::optional<AngleDefinition> angle_definition_from_name(std::string_view name)
   return std::nullopt;
 }
 
+bool within_joint_limits(double angle_deg) {
+  return angle_deg >= kMostHyperextensionDeg && angle_deg <= kMostFlexionDeg;
+}
+
 std::optional<double> flexion_about_deg(const Eigen::Vector3d& u, const Eigen::Vector3d& v,
                                         const Eigen::Vector3d& hinge_axis) {
   if (hinge_axis.norm() < kTiny) return std::nullopt;

@@ -39,6 +39,14 @@ std::optional<double> flexion_about_deg(const Eigen::Vector3d& u, const Eigen::V
 // nullopt when the three points are collinear.
 std::optional<Eigen::Vector3d> palmar_normal(const HandLandmarks3& points, Handedness hand);
 
+// The widest angles a finger or thumb joint takes, with room for pathology and for measurement
+// error: normal active motion (Eaton) is MCP 0/90 with up to 45 of hyperextension, PIP 0/100,
+// DIP 0/80, thumb MCP 0/55, thumb IP 0/80, and hypermobile MCPs bend back to about 90. A number
+// outside is a failed measurement (landmarks that disagree between views), not a finding.
+constexpr double kMostHyperextensionDeg = -90.0;
+constexpr double kMostFlexionDeg = 135.0;
+bool within_joint_limits(double angle_deg);
+
 // The joint's angle under `definition`; nullopt for degenerate geometry or joints the definition
 // does not cover (thumb CMC, PIP/DIP of the thumb).
 std::optional<double> joint_angle_deg(const HandLandmarks3& points, JointId joint,

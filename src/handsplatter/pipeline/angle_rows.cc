@@ -50,6 +50,14 @@ std::vector<MeasuredAngle> angle_rows(const HandEstimate& hand, AngleDefinition 
     if (problems.empty()) {
       row.angle_deg = joint_angle_deg(points, joint, definition, handedness);
       row.qc = row.angle_deg ? "ok" : "degenerate geometry (points coincide)";
+      if (row.angle_deg && !within_joint_limits(*row.angle_deg)) {
+        std::ostringstream why;
+        why << std::fixed << std::setprecision(0) << "angle of " << *row.angle_deg
+            << " deg is beyond what a joint can do (" << kMostHyperextensionDeg << " to "
+            << kMostFlexionDeg << "): the views' landmarks disagree";
+        row.angle_deg.reset();
+        row.qc = why.str();
+      }
     } else {
       row.qc = problems;
     }

@@ -211,6 +211,35 @@ TEST(JointEstimation, PointOutsideTheMasksFailsQc) {
   EXPECT_NE(hand.points[10].qc.find("mask"), std::string::npos);
 }
 
+TEST(AngleRows, AnImpossibleAngleIsExcludedWithTheReason) {
+  // Every point passes QC, but the index DIP's landmarks put the distal phalanx bent 160 degrees
+  // back over the finger, as disagreeing views of a curled finger can.
+  HandEstimate hand;
+  const HandLandmarks3 p = flexed_hand(20, 30, 10);
+  for (int l = 0; l < kNumLandmarks; ++l) {
+    hand.points[l].position = p[l];
+    hand.points[l].triangulated.valid = true;
+    hand.points[l].triangulated.views_used = {0, 1, 2, 3};
+    hand.points[l].excluded = false;
+    hand.points[l].qc = "ok";
+  }
+  const Eigen::Vector3d middle = p[7] - p[6];
+  const Eigen::Vector3d back = Eigen::AngleAxisd(-160 * kRad, Eigen::Vector3d::UnitX()) * middle;
+  hand.points[8].position = p[7] + back.normalized() * 20.0;
+  for (AngleDefinition d : {AngleDefinition::kAnatomical, AngleDefinition::kPaper}) {
+    for (const auto& row : angle_rows(hand, d, Handedness::kRight, "s1")) {
+      if (row.joint == JointId{Finger::kIndex, Joint::kDIP}) {
+        EXPECT_FALSE(row.angle_deg.has_value()) << *row.angle_deg;
+        EXPECT_NE(row.qc.find("beyond what a joint can do"), std::string::npos) << row.qc;
+      } else {
+        EXPECT_TRUE(row.angle_deg.has_value()) << row.qc;
+      }
+    }
+  }
+  EXPECT_TRUE(within_joint_limits(-45) && within_joint_limits(110));
+  EXPECT_FALSE(within_joint_limits(-150) || within_joint_limits(140));
+}
+
 TEST(AngleRows, LandmarksUsedFollowTheDefinition) {
   EXPECT_EQ(landmarks_used({Finger::kIndex, Joint::kMCP}, AngleDefinition::kPaper),
             (std::vector<int>{0, 5, 6}));
