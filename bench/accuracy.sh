@@ -8,6 +8,7 @@
 # OUT/measure/S   one `measure` workspace per subject (re-runs reuse every unchanged stage)
 # OUT/methods/M   per method (triangulation+refinement+definition): the cohort's angles, the
 #                 agreement report (.txt) and its statistics (.agreement.csv)
+# OUT/poses/      the same per pose of the cohort (rest, random, hyperextended) for three methods
 # OUT/table1_*.txt  the paper's Table I (`handsplatter sweep`) for the paper's and our methods
 # OUT/summary.md  the tables BENCHMARKS.md quotes
 #
@@ -61,6 +62,21 @@ for m in $methods; do
     --csv "$OUT/methods/$m.agreement.csv" > "$OUT/methods/$m.txt"
 done
 
+# Per pose (rest, random, hyperextended: each subject's truth/capture.json) for the default
+# method, the paper's control and robust + paper.
+default=$(awk -F, 'FNR == 2 { print $6; exit }' "$OUT"/measure/*/angles.csv)
+mkdir -p "$OUT/poses"
+poses=$(grep -ho '"pose": *"[a-z]*"' "$COHORT"/subject_*/truth/capture.json | grep -o '"[a-z]*"$' | tr -d '"' | sort -u)
+for pose in $poses; do
+  subjects=$(grep -l "\"pose\": *\"$pose\"" "$COHORT"/subject_*/truth/capture.json | sed 's#.*/\(subject_[^/]*\)/truth/capture.json#\1#' | paste -sd' ')
+  for m in "$default" paper+none+paper robust+none+paper; do
+    awk -F, -v list="$subjects" 'BEGIN { n = split(list, s, " "); for (i = 1; i <= n; i++) keep[s[i]] = 1 }
+      NR == 1 || keep[$1]' "$OUT/methods/$m.csv" > "$OUT/poses/$pose.$m.csv"
+    "$HS" -q agreement --reference "$TRUTH" --measured "$OUT/poses/$pose.$m.csv" \
+      --csv "$OUT/poses/$pose.$m.agreement.csv" > "$OUT/poses/$pose.$m.txt"
+  done
+done
+
 workspaces=()
 for t in "${tables[@]}"; do workspaces+=("$(dirname "$t")"); done
 "$HS" -q sweep "${workspaces[@]}" --reference "$TRUTH" --triangulation paper --definition paper \
@@ -76,7 +92,6 @@ row() {  # agreement.csv grouping -> markdown rows
       printf "| %s | %s | %d | %+.1f | %.1f to %.1f | %s | %.1f | %.0f%% |\n", label, $2, $3, $4, $8, $9, rm, $30, 100 * $32
     }' "$1"
 }
-default=$(awk -F, 'FNR == 2 { print $6; exit }' "$OUT"/measure/*/angles.csv)
 {
   echo "Cohort: $COHORT ($(ls -d "$COHORT"/subject_*/ | wc -l) subjects); measured: ${#tables[@]}; failures: $(wc -l < "$OUT/failures.txt")"
   echo "Measure options: ${MEASURE_ARGS[*]:-(defaults)}; default method: $default"
@@ -89,5 +104,13 @@ default=$(awk -F, 'FNR == 2 { print $6; exit }' "$OUT"/measure/*/angles.csv)
   echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
   row "$OUT/methods/$default.agreement.csv" finger "$default"
   row "$OUT/methods/$default.agreement.csv" joint "$default"
+  echo
+  echo "| method | pose | n | bias | 95% limits of agreement | same, repeated measures | MAE | within 5° |"
+  echo "| --- | --- | --- | --- | --- | --- | --- | --- |"
+  for pose in $poses; do
+    for m in "$default" paper+none+paper robust+none+paper; do
+      row "$OUT/poses/$pose.$m.agreement.csv" all "$m" | sed "s/| all |/| $pose |/"
+    done
+  done
 } > "$OUT/summary.md"
 cat "$OUT/summary.md"
