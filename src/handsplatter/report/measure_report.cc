@@ -118,8 +118,9 @@ void views_section(std::ostringstream& out, const json& result) {
 void figures_section(std::ostringstream& out, const std::vector<ReportFigure>& figures) {
   if (figures.empty()) return;
   out << "<h2>The measurement on the photos</h2>\n<p class=\"note\">Cyan: the hand mask's "
-         "outline. Yellow: MediaPipe's landmarks in that photo. Green: the measured joints, "
-         "projected back; red crosses: joints that failed quality control.</p>\n";
+         "outline. Yellow: MediaPipe's landmarks in that photo. Green: the measured points, "
+         "projected back; red crosses: points that failed quality control (an angle can also "
+         "be excluded for itself, as the table says).</p>\n";
   for (const auto& f : figures) {
     out << "<figure><img alt=\"" << html_escape(f.title) << "\" src=\"" << jpeg_data_uri(f.image_rgb)
         << "\"><figcaption><b>" << html_escape(f.title) << "</b> " << html_escape(f.caption)

@@ -23,7 +23,7 @@ struct ViewOverlay {
 
 // The drawing, cropped to the hand (mask, landmarks and joints with a margin of a fifth) and
 // scaled down to at most `max_width` pixels wide. Colours: mask outline cyan,
-// MediaPipe's landmarks yellow, the measured skeleton green, joints that failed QC red.
+// MediaPipe's landmarks yellow, the measured skeleton green, points that failed QC red.
 cv::Mat draw_overlay(const ViewOverlay& view, int max_width);
 
 }  // namespace hs
