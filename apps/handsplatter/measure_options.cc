@@ -8,7 +8,7 @@ namespace hs::cli {
 
 void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
   MeasureOptions& o = a.options;
-  cmd.add_option("--subject", o.subject, "Subject id for the CSV (default: the folder's name)");
+  cmd.add_option("--subject", o.subject, "Subject id for the CSV (default: the folder's name, or its parent's for a folder called images)");
   cmd.add_option("--hand", a.hand, "left or right (default: MediaPipe's vote over the views)")
       ->check(CLI::IsMember({"left", "right"}));
   cmd.add_option("--max-size", o.max_size, "Long side of the working images, px")

@@ -427,6 +427,16 @@ Handedness decide_handedness(const RunState& s, const MeasureOptions& o) {
   return right >= left ? Handedness::kRight : Handedness::kLeft;
 }
 
+// The photo folder's name, or its parent's when it is called "images" (SUBJECT/images, the
+// layout COLMAP and nerfstudio use), so that a subject is not called "images".
+std::string default_subject(const std::filesystem::path& photos) {
+  const std::string name = photos.filename().string();
+  if (name == "images" && photos.has_parent_path() && !photos.parent_path().filename().empty()) {
+    return photos.parent_path().filename().string();
+  }
+  return name;
+}
+
 json point_json(const PointEstimate& p) {
   json j = {{"excluded", p.excluded},
             {"qc", p.qc},
@@ -456,7 +466,7 @@ json stage_results(RunState& s, const std::string& upstream, const MeasureOption
   const HandFrame frame = hand_frame(s.joint.hand_points);
   const DensityField field(s.joint.hand_points, frame);
   const Handedness handedness = decide_handedness(s, o);
-  const std::string subject = o.subject.empty() ? photos.filename().string() : o.subject;
+  const std::string subject = o.subject.empty() ? default_subject(photos) : o.subject;
 
   std::vector<MeasuredAngle> all_rows, default_rows;
   json estimates = json::object();

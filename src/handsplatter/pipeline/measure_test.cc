@@ -49,6 +49,7 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
     EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos);
   }
   EXPECT_EQ(result["hand"], "left");  // the capture's hand, from MediaPipe's vote
+  EXPECT_EQ(result["subject"], capture().filename().string()) << "CAPTURE/images is CAPTURE";
   std::ifstream report_file(out / "report.html");
   const std::string report((std::istreambuf_iterator<char>(report_file)), {});
   EXPECT_NE(report.find(" of 14 joints measured"), std::string::npos);
