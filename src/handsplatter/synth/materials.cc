@@ -48,20 +48,10 @@ SkinMaterial::SkinMaterial(const HandScene& scene)
   // nearest that bone.
   for (const auto& v : scene.bind_positions) {
     const Eigen::Vector3d p = v.cast<double>();
-    double nearest = 1e300;
-    Bone* owner = nullptr;
-    for (Bone& b : bones_) {
-      const Eigen::Vector3d axis = b.to - b.from;
-      const double t = std::clamp((p - b.from).dot(axis) / axis.squaredNorm(), 0.0, 1.0);
-      const double d = (p - (b.from + t * axis)).squaredNorm();
-      if (d < nearest) {
-        nearest = d;
-        owner = &b;
-      }
-    }
-    if (owner && owner->kind == 3) {
-      owner->skin_end = std::max(owner->skin_end,
-                                 (p - owner->from).dot((owner->to - owner->from).normalized()));
+    Bone& owner = bones_[nearest_bone(p).first];
+    if (owner.kind == 3) {
+      owner.skin_end =
+          std::max(owner.skin_end, (p - owner.from).dot((owner.to - owner.from).normalized()));
     }
   }
   for (Bone& b : bones_) {
@@ -95,20 +85,27 @@ double SkinMaterial::palm_crease_distance(const Eigen::Vector3d& p) const {
   return best;
 }
 
-SurfaceSample SkinMaterial::at(const Eigen::Vector3d& p) const {
-  // Nearest bone, its axial parameter t in [0, 1] and the direction from the axis to p.
+std::pair<std::size_t, double> SkinMaterial::nearest_bone(const Eigen::Vector3d& p) const {
   double best = 1e300, t_best = 0;
-  const Bone* bone = &bones_.front();
-  for (const Bone& b : bones_) {
+  std::size_t index = 0;
+  for (std::size_t i = 0; i < bones_.size(); ++i) {
+    const Bone& b = bones_[i];
     const Eigen::Vector3d axis = b.to - b.from;
     const double t = std::clamp((p - b.from).dot(axis) / axis.squaredNorm(), 0.0, 1.0);
     const double d = (p - (b.from + t * axis)).squaredNorm();
     if (d < best) {
       best = d;
       t_best = t;
-      bone = &b;
+      index = i;
     }
   }
+  return {index, t_best};
+}
+
+SurfaceSample SkinMaterial::at(const Eigen::Vector3d& p) const {
+  // Nearest bone, its axial parameter t in [0, 1] and the direction from the axis to p.
+  const auto [index, t_best] = nearest_bone(p);
+  const Bone* bone = &bones_[index];
   const Eigen::Vector3d axis = (bone->to - bone->from).normalized();
   const double length = (bone->to - bone->from).norm();
   Eigen::Vector3d radial = p - (bone->from + t_best * (bone->to - bone->from));

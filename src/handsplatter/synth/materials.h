@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 #include <array>
 #include <cstdint>
+#include <utility>
 #include <vector>
 
 #include "handsplatter/synth/scene.h"
@@ -39,6 +40,8 @@ class SkinMaterial {
     // which lies well beyond the rig's tip node.
     double skin_end = 0;
   };
+  // The bone whose axis segment lies nearest p, and p's axial parameter on it in [0, 1].
+  std::pair<std::size_t, double> nearest_bone(const Eigen::Vector3d& p) const;
   // The three main palm creases, as distance (mm) from p to the nearest one.
   double palm_crease_distance(const Eigen::Vector3d& p) const;
 
