@@ -63,13 +63,17 @@ std::optional<double> joint_angle_deg(const HandLandmarks3& p, JointId joint,
   const std::optional<Eigen::Vector3d> palmar = palmar_normal(p, hand);
   if (!palmar) return std::nullopt;
   if (joint.finger == Finger::kThumb) {
-    // The thumb flexes in its own plane, turned about 90 degrees from the fingers': its angle is
-    // the full angle between the bones, negative when the bend turns the other way about the
-    // axis palmar x proximal bone (hyperextension).
+    // The thumb flexes in its own plane, pronated against the fingers': its angle is the full
+    // angle between the bones, signed by the turn about the palm's normal, which lies near the
+    // pronated thumb's flexion axis (on the WebXR rig 44 degrees from it; palmar x bone, the
+    // fingers' rule, is 53 degrees off and flips noisy thumbs more often: BENCHMARKS.md).
+    // Flexion turns the distal bone clockwise about (index MCP - wrist) x (small MCP - wrist),
+    // for either hand: both vectors of the dot product mirror alike.
     const std::optional<double> angle = unsigned_angle_deg(proximal_bone, distal_bone);
     if (!angle) return std::nullopt;
-    const double turn = proximal_bone.cross(distal_bone).dot(palmar->cross(proximal_bone));
-    return turn < 0 ? -*angle : *angle;
+    const Eigen::Vector3d wrist_normal = (p[5] - p[0]).cross(p[17] - p[0]);
+    const double turn = proximal_bone.cross(distal_bone).dot(wrist_normal);
+    return turn > 0 ? -*angle : *angle;
   }
   // The hinge axis turns the finger toward the palm: metacarpal x palmar for the MCP. PIP and
   // DIP hinge on the proximal phalanx's axis, which follows an abducted finger (the metacarpal's

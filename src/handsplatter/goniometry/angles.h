@@ -13,7 +13,8 @@
 //   bone is the wrist -> MCP line, the only metacarpal direction the 21 points hold; measured
 //   against the rig's true metacarpals it reads about 3 degrees low, consistently from full
 //   extension to a fist (docs/ARCHITECTURE.md). The thumb flexes in its own plane, so its MCP and
-//   IP angles are the full angle between the bones, signed by the turn about palmar x bone.
+//   IP angles are the full angle between the bones, signed by the turn about the palm's normal
+//   (the pronated thumb's flexion axis lies near it).
 #pragma once
 
 #include <Eigen/Core>

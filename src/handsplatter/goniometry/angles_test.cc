@@ -16,6 +16,9 @@ constexpr double kRad = std::numbers::pi / 180.0;
 struct SyntheticHand {
   double mcp = 0, pip = 0, dip = 0, abduction = 0;
   double thumb_mcp = 0, thumb_ip = 0;
+  // How far the thumb's flexion axis is turned from palmar x bone toward the palm's inward
+  // normal: about 50 degrees on the WebXR rig, more in opposition.
+  double thumb_pronation = 50;
 
   HandLandmarks3 points() const {
     HandLandmarks3 p;
@@ -37,11 +40,16 @@ struct SyntheticHand {
         p[base + b + 1] = p[base + b] + length[b] * (Eigen::AngleAxisd(total * kRad, axis) * forward);
       }
     }
-    // The thumb lies in front of the palm (+z) and flexes back toward it: about palmar x bone.
+    // The thumb lies in front of the palm (+z) and flexes back toward it, about an axis between
+    // palmar x bone and the palm's inward normal (-z).
     p[1] = {25, 15, 5};
     p[2] = {50, 40, 20};
     const Eigen::Vector3d thumb_axis = (p[2] - p[1]).normalized();
-    const Eigen::Vector3d hinge = Eigen::Vector3d::UnitZ().cross(thumb_axis).normalized();
+    const Eigen::Vector3d palmar_x_bone = Eigen::Vector3d::UnitZ().cross(thumb_axis).normalized();
+    const Eigen::Vector3d inward =  // -z, made perpendicular to the bone like the hinge
+        -(Eigen::Vector3d::UnitZ() - thumb_axis.z() * thumb_axis).normalized();
+    const Eigen::Vector3d hinge = std::cos(thumb_pronation * kRad) * palmar_x_bone +
+                                  std::sin(thumb_pronation * kRad) * inward;
     double total = thumb_mcp;
     p[3] = p[2] + 30 * (Eigen::AngleAxisd(total * kRad, hinge) * thumb_axis);
     total += thumb_ip;
@@ -71,6 +79,19 @@ TEST(Angles, AnatomicalRecoversSetFlexionWithSign) {
   }
   EXPECT_NEAR(anatomical(p, Finger::kThumb, Joint::kMCP), 20, 1e-9);
   EXPECT_NEAR(anatomical(p, Finger::kThumb, Joint::kIP), -10, 1e-9);  // hyperextended
+}
+
+TEST(Angles, ThumbInOppositionKeepsItsSign) {
+  // Turned past the palm's normal, the thumb's flexion axis points against palmar x bone, the
+  // fingers' reference: signed by that, a flexed thumb would read hyperextended.
+  for (double pronation : {20.0, 50.0, 80.0, 100.0}) {
+    SyntheticHand hand{.thumb_mcp = 25, .thumb_ip = -15, .thumb_pronation = pronation};
+    for (Handedness h : {Handedness::kRight, Handedness::kLeft}) {
+      const HandLandmarks3 p = h == Handedness::kRight ? hand.points() : mirrored(hand.points());
+      EXPECT_NEAR(anatomical(p, Finger::kThumb, Joint::kMCP, h), 25, 1e-9) << pronation;
+      EXPECT_NEAR(anatomical(p, Finger::kThumb, Joint::kIP, h), -15, 1e-9) << pronation;
+    }
+  }
 }
 
 TEST(Angles, AnatomicalKeepsItsSignInAFist) {
