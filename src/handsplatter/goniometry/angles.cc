@@ -17,6 +17,12 @@ std::optional<double> unsigned_angle_deg(const Eigen::Vector3d& u, const Eigen::
   // atan2 of |u x v| and u.v keeps precision near 0 and 180 degrees, where acos does not.
   return std::atan2(u.cross(v).norm(), u.dot(v)) * kDegreesPerRadian;
 }
+
+// (index MCP - wrist) x (small MCP - wrist), unnormalised: the palm plane's normal, pointing out
+// of the palm of a right hand and out of the back of a left one (mirror images).
+Eigen::Vector3d wrist_plane_normal(const HandLandmarks3& p) {
+  return (p[5] - p[0]).cross(p[17] - p[0]);
+}
 }  // namespace
 
 std::string_view angle_definition_name(AngleDefinition definition) {
@@ -43,9 +49,7 @@ std::optional<double> flexion_about_deg(const Eigen::Vector3d& u, const Eigen::V
 }
 
 std::optional<Eigen::Vector3d> palmar_normal(const HandLandmarks3& p, Handedness hand) {
-  // For a right hand, (index MCP - wrist) x (small MCP - wrist) points out of the palm; a left
-  // hand is its mirror image, so the same product points out of the back of the hand.
-  const Eigen::Vector3d n = (p[5] - p[0]).cross(p[17] - p[0]);
+  const Eigen::Vector3d n = wrist_plane_normal(p);
   if (n.norm() < kTiny) return std::nullopt;
   return (hand == Handedness::kRight ? 1.0 : -1.0) * n.normalized();
 }
@@ -71,8 +75,7 @@ std::optional<double> joint_angle_deg(const HandLandmarks3& p, JointId joint,
     // for either hand: both vectors of the dot product mirror alike.
     const std::optional<double> angle = unsigned_angle_deg(proximal_bone, distal_bone);
     if (!angle) return std::nullopt;
-    const Eigen::Vector3d wrist_normal = (p[5] - p[0]).cross(p[17] - p[0]);
-    const double turn = proximal_bone.cross(distal_bone).dot(wrist_normal);
+    const double turn = proximal_bone.cross(distal_bone).dot(wrist_plane_normal(p));
     return turn > 0 ? -*angle : *angle;
   }
   // The hinge axis turns the finger toward the palm: metacarpal x palmar for the MCP. PIP and

@@ -41,7 +41,9 @@ SkinMaterial::SkinMaterial(const HandScene& scene)
     for (int k = 0; k + 1 < count; ++k) {
       // Thumb bones are metacarpal, proximal, distal (it has no middle phalanx).
       int kind = (f == 0) ? (k == 2 ? 3 : k) : k;
-      bones_.push_back({J[first + k], J[first + k + 1], kind});
+      // A fingertip's skin reaches at least its tip node; the mesh below says how much farther.
+      const double skin_end = kind == 3 ? (J[first + k + 1] - J[first + k]).norm() : 0.0;
+      bones_.push_back({J[first + k], J[first + k + 1], kind, skin_end});
     }
   }
   // Each fingertip's end: the farthest skin point along its distal bone among the vertices
@@ -53,9 +55,6 @@ SkinMaterial::SkinMaterial(const HandScene& scene)
       owner.skin_end =
           std::max(owner.skin_end, (p - owner.from).dot((owner.to - owner.from).normalized()));
     }
-  }
-  for (Bone& b : bones_) {
-    if (b.kind == 3) b.skin_end = std::max(b.skin_end, (b.to - b.from).norm());
   }
   palm_origin_ = 0.5 * (J[5] + J[20]);
   palm_distal_ = (J[11] - J[10]).normalized();
