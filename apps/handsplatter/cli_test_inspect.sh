@@ -92,6 +92,28 @@ check "inspect: transforms.json" 0 "$bin" inspect "$inspect_dir/transforms.json"
 grep -q "^frames: 2" /tmp/hs_cli_out.$$ && grep -q "camera PINHOLE 640x480 params 500 500 320 240 (2 frames)" /tmp/hs_cli_out.$$ \
   || { echo "FAIL: inspect: transforms text"; cat /tmp/hs_cli_out.$$; fail=1; }
 
+# Poses against a truth: the same three cameras in a world twice as large, one turned 90 degrees.
+mkdir -p "$inspect_dir/found" "$inspect_dir/truth"
+printf '1 PINHOLE 640 480 500 500 320 240\n' >"$inspect_dir/found/cameras.txt"
+cp "$inspect_dir/found/cameras.txt" "$inspect_dir/truth/"
+printf '1 1 0 0 0 0 0 4 1 a.png\n\n2 1 0 0 0 -1 0 4 1 b.png\n\n3 1 0 0 0 0 -1 4 1 c.png\n\n' \
+  >"$inspect_dir/found/images.txt"
+printf '1 1 0 0 0 0 0 8 1 a.jpg\n\n2 1 0 0 0 -2 0 8 1 b.jpg\n\n3 0.7071067811865476 0 0 0.7071067811865476 2 0 8 1 c.jpg\n\n4 1 0 0 0 5 5 8 1 d.jpg\n\n' \
+  >"$inspect_dir/truth/images.txt"
+: >"$inspect_dir/found/points3D.txt"; : >"$inspect_dir/truth/points3D.txt"
+check "inspect: poses against a truth" 0 "$bin" inspect --json --truth "$inspect_dir/truth" "$inspect_dir/found"
+python3 - /tmp/hs_cli_out.$$ <<'PY' || { echo "FAIL: inspect: pose error json"; cat /tmp/hs_cli_out.$$; fail=1; }
+import json, sys
+r = json.load(open(sys.argv[1]))["pose_error"]
+assert abs(r["scale"] - 2) < 1e-9 and r["missing"] == ["d.jpg"], r
+rot = {v["name"]: v["rotation_deg"] for v in r["views"]}
+assert abs(rot["c.png"] - 90) < 1e-6 and rot["a.png"] < 1e-6 and rot["b.png"] < 1e-6, rot
+assert r["max_centre_error"] < 1e-9, r
+PY
+check "inspect: --truth on a PLY fails" 1 "$bin" inspect --truth "$inspect_dir/truth" "$inspect_dir/points.ply"
+grep -q "poses can be compared only between COLMAP models" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: inspect: --truth on a PLY"; cat /tmp/hs_cli_err.$$; fail=1; }
+
 mkdir -p "$inspect_dir/mapper/0" && cp "$inspect_dir/sparse/"*.txt "$inspect_dir/mapper/0/"
 check "inspect: mapper output folder points at its model" 1 "$bin" inspect "$inspect_dir/mapper"
 grep -q "the model is in its subfolder 0" /tmp/hs_cli_err.$$ || { echo "FAIL: inspect: subfolder hint"; cat /tmp/hs_cli_err.$$; fail=1; }

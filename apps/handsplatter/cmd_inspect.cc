@@ -4,7 +4,8 @@
 // The kind is decided by the path: a folder with cameras.bin/.txt is a COLMAP model (a folder
 // with only transforms.json is read as that); *.ply is a splat file when its vertex element has
 // the 3DGS properties, else a mesh (with a face element) or a point cloud; *.json is a
-// transforms file. Each file is read in full, so a malformed one fails here as it would in a run.
+// transforms file. With --truth, a COLMAP model's poses are compared with known ones
+// (sfm/pose_error.h). Each file is read in full, so a malformed one fails here as it would in a run.
 #include <Eigen/Core>
 #include <algorithm>
 #include <cstdio>
@@ -22,6 +23,7 @@
 #include "handsplatter/io/mesh_ply.h"
 #include "handsplatter/io/splat_ply.h"
 #include "handsplatter/io/transforms_json.h"
+#include "handsplatter/sfm/pose_error.h"
 
 namespace hs::cli {
 
@@ -32,6 +34,7 @@ using nlohmann::json;
 
 struct InspectArgs {
   fs::path path;
+  fs::path truth;
   bool json = false;
 };
 
@@ -74,7 +77,38 @@ std::string box_text(const json& box) {
   return "min (" + v(box["min"]) + ") max (" + v(box["max"]) + ")";
 }
 
-json inspect_colmap(const fs::path& folder, std::string& text) {
+json pose_error_json(const ColmapModel& model, const fs::path& truth_folder, std::string& text) {
+  const PoseErrorReport report = compare_poses(model, read_colmap_model(truth_folder));
+  text += "poses against " + truth_folder.string() + " (after a similarity, scale " +
+          join_numbers({report.scale}) + "):\n";
+  json views = json::array();
+  char line[256];
+  for (const auto& v : report.views) {
+    std::snprintf(line, sizeof line, "  %-24s centre %10.4f  rotation %8.4f deg\n", v.name.c_str(),
+                  v.centre_error, v.rotation_deg);
+    text += line;
+    views.push_back({{"name", v.name}, {"centre_error", v.centre_error}, {"rotation_deg", v.rotation_deg}});
+  }
+  std::snprintf(line, sizeof line,
+                "centre error median %.4f max %.4f; rotation error median %.4f max %.4f deg\n",
+                report.median_centre_error, report.max_centre_error, report.median_rotation_deg,
+                report.max_rotation_deg);
+  text += line;
+  std::string missing;
+  for (const auto& name : report.missing) missing += " " + name;
+  text += "not in the model: " + std::to_string(report.missing.size()) + " of " +
+          std::to_string(report.missing.size() + report.views.size()) + missing + "\n";
+  return {{"truth", truth_folder.string()},
+          {"scale", report.scale},
+          {"views", views},
+          {"missing", report.missing},
+          {"median_centre_error", report.median_centre_error},
+          {"max_centre_error", report.max_centre_error},
+          {"median_rotation_deg", report.median_rotation_deg},
+          {"max_rotation_deg", report.max_rotation_deg}};
+}
+
+json inspect_colmap(const fs::path& folder, const fs::path& truth, std::string& text) {
   const ColmapModel model = read_colmap_model(folder);
   std::size_t track_total = 0;
   double error_total = 0;
@@ -100,13 +134,15 @@ json inspect_colmap(const fs::path& folder, std::string& text) {
     text += "mean track length: " + join_numbers({mean_track.get<double>()}) + "\n";
     text += "mean reprojection error (px): " + join_numbers({mean_error.get<double>()}) + "\n";
   }
-  return {{"kind", "colmap_model"},
-          {"path", folder.string()},
-          {"cameras", cameras},
-          {"images", model.images.size()},
-          {"points3d", model.points3d.size()},
-          {"mean_track_length", mean_track},
-          {"mean_reprojection_error", mean_error}};
+  json out = {{"kind", "colmap_model"},
+              {"path", folder.string()},
+              {"cameras", cameras},
+              {"images", model.images.size()},
+              {"points3d", model.points3d.size()},
+              {"mean_track_length", mean_track},
+              {"mean_reprojection_error", mean_error}};
+  if (!truth.empty()) out["pose_error"] = pose_error_json(model, truth, text);
+  return out;
 }
 
 bool is_splat_ply(const fs::path& path) {
@@ -193,7 +229,7 @@ void run(const InspectArgs& args) {
   if (fs::is_directory(path)) {
     const bool has_model = fs::exists(path / "cameras.bin") || fs::exists(path / "cameras.txt");
     if (has_model) {
-      result = inspect_colmap(path, text);
+      result = inspect_colmap(path, args.truth, text);
     } else if (fs::exists(path / "transforms.json")) {
       result = inspect_transforms(path / "transforms.json", text);
     } else {
@@ -211,6 +247,9 @@ void run(const InspectArgs& args) {
     throw Error("cannot tell what this is (expected a COLMAP model folder, a .ply or a .json)",
                 path.string());
   }
+  if (!args.truth.empty() && result["kind"] != "colmap_model") {
+    throw Error("poses can be compared only between COLMAP models", path.string());
+  }
   if (args.json) {
     std::cout << result.dump() << "\n";
   } else {
@@ -227,6 +266,11 @@ void register_inspect(CLI::App& app) {
       "Summarise a COLMAP model folder, a splat / point / mesh .ply or a transforms.json");
   cmd->add_option("PATH", args->path, "COLMAP model folder (e.g. sparse/0), .ply or .json file")
       ->required();
+  cmd->add_option("--truth", args->truth,
+                  "A COLMAP model with the true poses of the same photos (e.g. a synthetic "
+                  "capture's truth/): print each view's camera centre and rotation error after the "
+                  "best similarity")
+      ->check(CLI::ExistingDirectory);
   cmd->add_flag("--json", args->json, "Print one JSON object instead of text");
   cmd->callback([args] { run(*args); });
 }

@@ -8,6 +8,7 @@
 
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/image.h"
+#include "handsplatter/sfm/pose_error.h"
 #include "handsplatter/synth/test_capture.h"
 
 namespace hs {
@@ -30,27 +31,17 @@ TEST(ColmapRunner, RegistersTheCaptureWithTheTrueCameraCentres) {
   EXPECT_EQ(names_in(images), before);  // the image folder is only read
   EXPECT_GE(result.registered, 22) << "of " << result.total;  // 90% of 24
 
-  // COLMAP's frame is arbitrary: align its camera centres to the truth by a similarity
-  // (Umeyama) and compare.
-  const ColmapModel truth = read_colmap_model(capture_dir() / "truth");
-  std::map<std::string, Eigen::Vector3d> true_centres;
-  for (const auto& [id, image] : truth.images) true_centres[image.name] = camera_centre(image.cam_from_world);
-  Eigen::Matrix3Xd found(3, result.model.images.size()), expected(3, result.model.images.size());
-  int i = 0;
+  // COLMAP's frame is arbitrary: compare after the best similarity onto the truth.
+  const PoseErrorReport error = compare_poses(result.model, read_colmap_model(capture_dir() / "truth"));
+  double extent = 0;
   for (const auto& [id, image] : result.model.images) {
-    found.col(i) = camera_centre(image.cam_from_world);
-    expected.col(i) = true_centres.at(image.name);
-    ++i;
+    extent = std::max(extent, (camera_centre(image.cam_from_world) -
+                               camera_centre(result.model.images.begin()->second.cam_from_world)).norm());
   }
-  const Eigen::Matrix4d sim = Eigen::umeyama(found, expected, true);
-  double worst = 0, extent = 0;
-  for (int c = 0; c < i; ++c) {
-    const Eigen::Vector3d aligned = (sim * found.col(c).homogeneous()).head<3>();
-    worst = std::max(worst, (aligned - expected.col(c)).norm());
-    extent = std::max(extent, (expected.col(c) - expected.col(0)).norm());
-  }
-  // Within 2% of the arc's extent (a few millimetres on a ~40 cm arc).
-  EXPECT_LT(worst, 0.02 * extent) << "worst centre error " << worst << " mm over " << extent;
+  extent *= error.scale;
+  // Within 2% of the arc's extent (a few millimetres on a ~40 cm arc), and within a degree.
+  EXPECT_LT(error.max_centre_error, 0.02 * extent) << "worst centre error " << error.max_centre_error << " mm over " << extent;
+  EXPECT_LT(error.max_rotation_deg, 1.0);
 }
 
 TEST(ColmapRunner, MissingBinaryAndTooFewImagesAreClearErrors) {
