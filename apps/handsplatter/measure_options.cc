@@ -25,6 +25,10 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
       ->group(poses)->capture_default_str();
   cmd.add_option("--sfm-features", o.colmap.max_features, "Most SIFT features per image COLMAP keeps")
       ->group(poses)->capture_default_str();
+  cmd.add_option("--sfm-retry-below", o.colmap.retry_below,
+                 "When COLMAP registers less than this fraction of the photos, match again with "
+                 "guided matching and looser registration thresholds (0: never)")
+      ->group(poses)->check(CLI::Range(0.0, 1.0))->capture_default_str();
   cmd.add_option("--min-views", o.min_registered, "Fewest registered views to go on with")
       ->group(poses)->capture_default_str();
 

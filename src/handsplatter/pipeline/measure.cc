@@ -114,6 +114,9 @@ std::string stage_poses(RunState& s, const std::string& upstream, const MeasureO
       {"sift_max_size", o.colmap.max_image_size},
       {"sift_features", o.colmap.max_features},
       {"camera_model", o.colmap.camera_model},
+      {"retry_below", o.colmap.retry_below},
+      {"retry_min_inliers", o.colmap.retry_min_inliers},
+      {"retry_min_inlier_ratio", o.colmap.retry_min_inlier_ratio},
       {"min_registered", o.min_registered}};
   const std::string key = stage_key("poses", params, {upstream});
   const auto images_dir = s.workspace.stage_dir("images");
@@ -123,6 +126,7 @@ std::string stage_poses(RunState& s, const std::string& upstream, const MeasureO
     const auto dir = s.workspace.begin("poses");
     ColmapModel model;
     std::string source;
+    json sfm = json::object();
     if (o.colmap_model) {
       model = read_colmap_model(*o.colmap_model);
       source = "colmap model " + o.colmap_model->string();
@@ -131,14 +135,18 @@ std::string stage_poses(RunState& s, const std::string& upstream, const MeasureO
       source = "transforms " + o.transforms->string();
     } else {
       log_info("poses: running COLMAP on " + std::to_string(s.photos.names.size()) + " images");
-      model = run_colmap(images_dir, s.photos.names, dir / "colmap", o.colmap).model;
+      SfmResult sfm_result = run_colmap(images_dir, s.photos.names, dir / "colmap", o.colmap);
+      sfm = {{"colmap_first_registered", sfm_result.first_registered},
+             {"colmap_retried", sfm_result.retried}};
+      model = std::move(sfm_result.model);
       source = "colmap";
     }
     s.joint.registered = register_views(model, images_dir, s.photos.names, s.photos.width,
                                   s.photos.height, dir, o.min_registered);
-    s.workspace.commit("poses", key,
-                       {{"source", source}, {"registered", s.joint.registered.names.size()},
-                        {"total", s.photos.names.size()}});
+    json summary = {{"source", source}, {"registered", s.joint.registered.names.size()},
+                    {"total", s.photos.names.size()}};
+    summary.update(sfm);
+    s.workspace.commit("poses", key, summary);
   }
   s.joint.registered = load_registered_views(s.workspace.stage_dir("poses"));
   s.stages["poses"] = s.workspace.summary("poses");

@@ -12,7 +12,16 @@ void ColmapOptions::check() const {
   if (max_image_size < 100) throw UsageError("the SIFT image size cap is too small", "--sfm-max-size");
   if (max_features < 100) throw UsageError("at least 100 SIFT features per image are needed", "--sfm-features");
   if (exhaustive_up_to < 2) throw UsageError("exhaustive_up_to must be at least 2", "colmap options");
+  if (!(retry_below >= 0 && retry_below <= 1)) {
+    throw UsageError("the registered fraction that triggers a retry must be within 0-1", "colmap options");
+  }
+  if (retry_min_inliers < 4) throw UsageError("a pose needs at least 4 inliers", "colmap options");
+  if (!(retry_min_inlier_ratio > 0 && retry_min_inlier_ratio < 1)) {
+    throw UsageError("the retry's inlier ratio must be within 0-1", "colmap options");
+  }
 }
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -60,12 +69,15 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   if (image_names.size() < 2) throw Error("COLMAP needs at least 2 images", image_folder.string());
   std::filesystem::create_directories(workspace);
   const auto database = workspace / "database.db";
+  const auto features = workspace / "features.db";
+  const auto retry_database = workspace / "database_retry.db";
   const auto sparse = workspace / "sparse";
+  const auto retry_sparse = workspace / "sparse_retry";
   const auto list = workspace / "image_list.txt";
   // A re-run starts over: COLMAP would otherwise add to the old database and models.
-  std::filesystem::remove(database);
-  std::filesystem::remove_all(sparse);
-  std::filesystem::create_directories(sparse);
+  for (const auto& old : {database, features, retry_database}) fs::remove(old);
+  fs::remove_all(sparse);
+  fs::remove_all(retry_sparse);
   {
     std::ofstream out(list);
     for (const auto& name : image_names) out << name << "\n";
@@ -84,30 +96,59 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
       options.matcher == ColmapMatcher::kExhaustive ||
       (options.matcher == ColmapMatcher::kAuto &&
        static_cast<int>(image_names.size()) <= options.exhaustive_up_to);
-  if (exhaustive) {
-    colmap.step("exhaustive_matcher", {"--database_path", database.string(),
-                                       "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads",
-                                       threads});
-  } else {
-    colmap.step("sequential_matcher", {"--database_path", database.string(),
-                                       "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads",
-                                       threads, "--SequentialMatching.overlap", "10"});
-  }
-  colmap.step("mapper", {"--database_path", database.string(), "--image_path",
-                         image_folder.string(), "--output_path", sparse.string(),
-                         "--Mapper.num_threads", threads});
+  // Matching and mapping once; `retry` adds guided matching and looser registration.
+  auto match_and_map = [&](const fs::path& db, const fs::path& models, bool retry) {
+    std::vector<std::string> match = {"--database_path", db.string(), "--SiftMatching.use_gpu", "0",
+                                      "--SiftMatching.num_threads", threads};
+    if (retry) match.insert(match.end(), {"--SiftMatching.guided_matching", "1"});
+    if (exhaustive) {
+      colmap.step("exhaustive_matcher", match);
+    } else {
+      match.insert(match.end(), {"--SequentialMatching.overlap", "10"});
+      colmap.step("sequential_matcher", match);
+    }
+    fs::create_directories(models);
+    std::vector<std::string> map = {"--database_path", db.string(), "--image_path",
+                                    image_folder.string(), "--output_path", models.string(),
+                                    "--Mapper.num_threads", threads};
+    if (retry) {
+      map.insert(map.end(), {"--Mapper.abs_pose_min_num_inliers",
+                             std::to_string(options.retry_min_inliers),
+                             "--Mapper.abs_pose_min_inlier_ratio",
+                             std::to_string(options.retry_min_inlier_ratio)});
+    }
+    colmap.step("mapper", map);
+  };
+  // The matchers skip pairs a database already holds, so the retry starts from a copy taken
+  // before matching.
+  fs::copy_file(database, features, fs::copy_options::overwrite_existing);
+  match_and_map(database, sparse, false);
 
   SfmResult result;
   result.total = static_cast<int>(image_names.size());
-  for (const auto& entry : std::filesystem::directory_iterator(sparse)) {
-    if (!entry.is_directory()) continue;
-    ColmapModel model = read_colmap_model(entry.path());
-    if (static_cast<int>(model.images.size()) > result.registered) {
-      result.registered = static_cast<int>(model.images.size());
-      result.model = std::move(model);
-      result.model_folder = entry.path();
+  auto keep_largest = [&](const fs::path& models) {
+    for (const auto& entry : fs::directory_iterator(models)) {
+      if (!entry.is_directory()) continue;
+      ColmapModel model = read_colmap_model(entry.path());
+      if (static_cast<int>(model.images.size()) > result.registered) {
+        result.registered = static_cast<int>(model.images.size());
+        result.model = std::move(model);
+        result.model_folder = entry.path();
+      }
     }
+  };
+  keep_largest(sparse);
+  result.first_registered = result.registered;
+  if (result.registered < options.retry_below * result.total) {
+    log_warning("COLMAP registered " + std::to_string(result.registered) + " of " +
+                std::to_string(result.total) +
+                " images; matching again with guided matching and looser registration");
+    fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
+    match_and_map(retry_database, retry_sparse, true);
+    result.retried = true;
+    keep_largest(retry_sparse);
   }
+  fs::remove(features);
   if (result.registered == 0) {
     throw Error("COLMAP registered no images (too little texture or overlap between the photos?)",
                 colmap.log().string());

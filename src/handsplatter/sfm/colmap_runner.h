@@ -3,6 +3,13 @@
 //   feature_extractor (one shared camera, images capped at max_image_size)
 //   -> exhaustive_matcher (small sets) or sequential_matcher (long ones)
 //   -> mapper -> the model with the most registered images
+//   -> when that registers fewer than `retry_below` of the images: the same features matched
+//      again with guided matching (more inliers on wide baselines) and mapped with looser
+//      absolute-pose thresholds; the larger of the two models is kept
+//
+// The retry costs a second matching and mapping, so it runs only on captures that need it: at
+// the ends of a hand-held arc the views are grazing and far apart, and COLMAP's default
+// thresholds (30 inliers, 25%) drop them although 15-20 correct inliers exist.
 //
 // Undistortion to PINHOLE happens in HandSplatter (core/camera.h undistort_image), the same way
 // for COLMAP's poses and for poses a user brings: COLMAP's image_undistorter would also crop.
@@ -31,6 +38,9 @@ struct ColmapOptions {
   int max_features = 2048;
   std::string camera_model = "SIMPLE_RADIAL";
   int threads = -1;                   // -1: COLMAP's default (all cores)
+  double retry_below = 0.9;           // registered fraction that triggers the retry; 0: never
+  int retry_min_inliers = 15;         // the retry's Mapper.abs_pose_min_num_inliers (default 30)
+  double retry_min_inlier_ratio = 0.15;  // and Mapper.abs_pose_min_inlier_ratio (default 0.25)
   void check() const;
 };
 
@@ -39,6 +49,8 @@ struct SfmResult {
   std::filesystem::path model_folder;   // where it is (sparse/N)
   int registered = 0;
   int total = 0;
+  bool retried = false;       // the retry ran (its model is kept only when it is larger)
+  int first_registered = 0;   // what the first mapping registered
 };
 
 // `image_names` are file names inside `image_folder`. Throws hs::Error when COLMAP is missing,

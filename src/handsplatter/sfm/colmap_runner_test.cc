@@ -58,6 +58,34 @@ TEST(ColmapRunner, MissingBinaryAndTooFewImagesAreClearErrors) {
                Error);
 }
 
+TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
+  // Eight neighbouring views and one blank image: at most 8 of 9 (89%) can register, below the
+  // 90% that triggers the retry.
+  const auto dir = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_retry";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir / "images");
+  std::vector<std::string> names(names_in(capture_dir() / "images"));
+  names.resize(8);
+  for (const auto& name : names) {
+    std::filesystem::copy_file(capture_dir() / "images" / name, dir / "images" / name);
+  }
+  const cv::Mat first = read_image_rgb(dir / "images" / names.front());
+  names.push_back("blank.png");
+  write_image(dir / "images" / names.back(), cv::Mat(first.size(), CV_8UC3, cv::Scalar(90, 90, 90)));
+  const SfmResult result = run_colmap(dir / "images", names, dir / "ws", ColmapOptions{});
+  EXPECT_TRUE(result.retried);
+  EXPECT_GE(result.registered, result.first_registered);
+  EXPECT_EQ(result.registered, 8);
+  for (const auto& [id, image] : result.model.images) EXPECT_NE(image.name, "blank.png");
+  EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "features.db"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "database_retry.db"));
+
+  ColmapOptions never;
+  never.retry_below = 0;
+  EXPECT_FALSE(run_colmap(dir / "images", names, dir / "ws", never).retried);
+  EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "database_retry.db"));  // a re-run starts over
+}
+
 TEST(ColmapRunner, ImagesWithoutTextureRegisterNothing) {
   const auto dir = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_blank";
   std::filesystem::remove_all(dir);
