@@ -7,9 +7,14 @@
 //   alpha(pixel) = min(0.99, sigmoid(logit) * exp(-0.5 d^T Sigma_image^-1 d)), d = mean - pixel
 //
 // The 0.3 px dilation keeps sub-pixel splats at least a pixel wide (3DGS, gsplat, Brush agree).
-// Culling (both renderers use it, so they agree): view depth <= near; the mean outside the image
-// by more than 15% of its size on a side (there the affine approximation of the projection is
-// poor; 3DGS clamps the Jacobian at the same 1.3x field of view instead); opacity <= 1/255.
+// Beyond the image the affine approximation degrades, so J is taken at the mean's view ray
+// clamped to 1.3x the field of view (3DGS's computeCov2D; gsplat's form, which allows an
+// off-centre principal point: limits (W - cx)/fx + 0.15 W/fx to the right, cx/fx + 0.15 W/fx to
+// the left, likewise in y); the mean itself is not clamped, and the backward pass follows the
+// clamp (no gradient of J through a clamped coordinate). Culling (both renderers use it, so
+// they agree): view depth <= near; opacity <= 1/255; no pixel centre inside the extent below
+// (a large splat centred outside the image is drawn where it reaches in, as 3DGS and gsplat
+// draw it).
 // Extent: the opacity-aware box of Brush, outside which alpha < 1/255 exactly: for
 // k^2 = 2 ln(255 opacity), the ellipse d^T Sigma^-1 d <= k^2 lies inside |dx| <= k sqrt(S_xx),
 // |dy| <= k sqrt(S_yy). It is tighter than 3DGS's 3-sigma circle for all but opaque splats and,
@@ -32,7 +37,7 @@ constexpr double kDilation = 0.3;          // px^2 added to the 2-D covariance d
 constexpr double kMinAlpha = 1.0 / 255.0;  // contributions below are skipped
 constexpr double kMaxAlpha = 0.99;         // keeps 1 - alpha invertible for the backward pass
 constexpr double kMinTransmittance = 1e-4; // a pixel stops before T would fall below this
-constexpr double kFrustumMargin = 0.15;    // of the image size, see above
+constexpr double kJacobianClampMargin = 0.15;  // of the image size beyond each side, see above
 
 struct RenderSettings {
   int sh_degree = kMaxShDegree;               // active degree, at most the cloud's
@@ -99,9 +104,19 @@ struct ProjectionCore {
   M3 rotation;      // of the Gaussian
   V3 scale;
   M3 cov_world;
+  T tx, ty;                   // the view-space x, y J is taken at (clamped, see above)
+  bool clamped_x, clamped_y;
   Eigen::Matrix<T, 2, 3> jw;  // J W
   T cov_a, cov_b, cov_c;      // dilated image covariance [[a, b], [b, c]]
 };
+
+// z * clamp(v / z, -below, above), and whether the clamp applied.
+template <typename T>
+T clamp_ray(T v, T z, T below, T above, bool& clamped) {
+  const T r = v / z;
+  clamped = !(r >= -below && r <= above);
+  return z * (r < -below ? -below : (r > above ? above : r));
+}
 
 template <typename T, typename Cloud>
 bool project_core(const Cloud& splats, std::size_t i, const View& view,
@@ -123,8 +138,13 @@ bool project_core(const Cloud& splats, std::size_t i, const View& view,
   c.cov_world = a * a.transpose();
   Eigen::Matrix<T, 2, 3> j;
   const T fx = T(view.fx), fy = T(view.fy);
-  j << fx / z, T(0), -fx * c.point_in_cam.x() / (z * z), T(0), fy / z,
-      -fy * c.point_in_cam.y() / (z * z);
+  const T margin_x = T(kJacobianClampMargin * view.width / view.fx);
+  const T margin_y = T(kJacobianClampMargin * view.height / view.fy);
+  c.tx = clamp_ray(c.point_in_cam.x(), z, T(view.cx / view.fx) + margin_x,
+                   T((view.width - view.cx) / view.fx) + margin_x, c.clamped_x);
+  c.ty = clamp_ray(c.point_in_cam.y(), z, T(view.cy / view.fy) + margin_y,
+                   T((view.height - view.cy) / view.fy) + margin_y, c.clamped_y);
+  j << fx / z, T(0), -fx * c.tx / (z * z), T(0), fy / z, -fy * c.ty / (z * z);
   c.jw = j * c.cam_rotation;
   const Eigen::Matrix<T, 2, 2> cov = c.jw * c.cov_world * c.jw.transpose();
   c.cov_a = cov(0, 0) + T(kDilation);
@@ -151,10 +171,6 @@ Projection<T> project_gaussian(const Cloud& splats, std::size_t i, int sh_degree
   p.depth = z;
   p.mean_x = T(view.fx) * c.point_in_cam.x() / z + T(view.cx);
   p.mean_y = T(view.fy) * c.point_in_cam.y() / z + T(view.cy);
-  const T lo_x = -T(kFrustumMargin * view.width), hi_x = T((1 + kFrustumMargin) * view.width);
-  const T lo_y = -T(kFrustumMargin * view.height), hi_y = T((1 + kFrustumMargin) * view.height);
-  const T mx = p.mean_x, my = p.mean_y;
-  if (!(mx > lo_x && mx < hi_x && my > lo_y && my < hi_y)) return p;
   p.opacity = detail::sigmoid(T(splats.opacity_logits[i]));
   if (!(p.opacity > T(kMinAlpha))) return p;
   const T det = c.cov_a * c.cov_c - c.cov_b * c.cov_b;
@@ -165,6 +181,11 @@ Projection<T> project_gaussian(const Cloud& splats, std::size_t i, int sh_degree
   const T k2 = T(2) * std::log(T(255) * p.opacity);
   p.extent_x = std::sqrt(k2 * c.cov_a);
   p.extent_y = std::sqrt(k2 * c.cov_c);
+  // Some pixel centre (col + 0.5, row + 0.5) must lie within mean +- extent.
+  if (!(p.mean_x + p.extent_x >= T(0.5) && p.mean_x - p.extent_x <= T(view.width - 0.5) &&
+        p.mean_y + p.extent_y >= T(0.5) && p.mean_y - p.extent_y <= T(view.height - 0.5))) {
+    return p;
+  }
 
   const int stored = splats.sh_coeffs();
   const int count = sh_coeff_count(sh_degree);
@@ -237,10 +258,14 @@ void v_project_gaussian(const SplatCloud& splats, std::size_t i, int sh_degree, 
   const Eigen::Matrix<T, 2, 3> v_jw = T(2) * v_cov * c.jw * c.cov_world;
   const M3 v_sigma = c.jw.transpose() * v_cov * c.jw;
   const Eigen::Matrix<T, 2, 3> v_j = v_jw * c.cam_rotation.transpose();
-  v_cam.x() += v_j(0, 2) * (-fx / (z * z));
-  v_cam.y() += v_j(1, 2) * (-fy / (z * z));
-  v_cam.z() += v_j(0, 0) * (-fx / (z * z)) + v_j(0, 2) * (T(2) * fx * x / (z * z * z)) +
-               v_j(1, 1) * (-fy / (z * z)) + v_j(1, 2) * (T(2) * fy * y / (z * z * z));
+  // J02 = -fx tx / z^2: with tx = x, d/dx = -fx / z^2 and d/dz = 2 fx x / z^3; clamped,
+  // tx = z L, so J02 = -fx L / z: no x dependence, d/dz = fx tx / z^3. Likewise J12.
+  if (!c.clamped_x) v_cam.x() += v_j(0, 2) * (-fx / (z * z));
+  if (!c.clamped_y) v_cam.y() += v_j(1, 2) * (-fy / (z * z));
+  const T dj02_dz = (c.clamped_x ? T(1) : T(2)) * fx * c.tx / (z * z * z);
+  const T dj12_dz = (c.clamped_y ? T(1) : T(2)) * fy * c.ty / (z * z * z);
+  v_cam.z() += v_j(0, 0) * (-fx / (z * z)) + v_j(0, 2) * dj02_dz + v_j(1, 1) * (-fy / (z * z)) +
+               v_j(1, 2) * dj12_dz;
   // Mean in the image.
   v_cam.x() += v.mean_x * fx / z;
   v_cam.y() += v.mean_y * fy / z;

@@ -6,6 +6,7 @@
 #include <cstdlib>
 #include <random>
 #include <string>
+#include <tuple>
 
 #include "handsplatter/splat/random_splats.h"
 #include "handsplatter/splat/reference.h"
@@ -59,6 +60,53 @@ void expect_matches_reference(const SplatCloud& splats, const View& view, const 
   EXPECT_LT(depth_err, kMatchTolerance);
   // The scene must actually cover the image, or the comparison proves nothing.
   EXPECT_GT(alpha_sum / ref.alpha.size(), 0.3);
+}
+
+// Splats placed in the camera's frame: each at pixel (px, py) of `view` and depth z, round with
+// world-space radius exp(log_scale), opaque-ish, a flat colour.
+SplatCloud splats_at_pixels(const View& view, const std::vector<Eigen::Vector3d>& pixel_depth, float log_scale) {
+  SplatCloud splats;
+  splats.sh_degree = 1;
+  splats.resize(pixel_depth.size());
+  for (std::size_t i = 0; i < pixel_depth.size(); ++i) {
+    const auto& [px, py, z] = std::tuple{pixel_depth[i].x(), pixel_depth[i].y(), pixel_depth[i].z()};
+    const Eigen::Vector3d cam((px - view.cx) / view.fx * z, (py - view.cy) / view.fy * z, z);
+    const Eigen::Vector3d world = view.rotation.transpose() * (cam - view.translation);
+    for (int k = 0; k < 3; ++k) {
+      splats.means[3 * i + k] = static_cast<float>(world[k]);
+      splats.log_scales[3 * i + k] = log_scale + 0.1f * k;  // slightly elongated: J's x/z terms act
+    }
+    const float q[4] = {0.9f, 0.2f, -0.3f, 0.1f};
+    for (int k = 0; k < 4; ++k) splats.rotations[4 * i + k] = q[k];
+    splats.opacity_logits[i] = 1.5f;
+    for (std::size_t k = 0; k < 3 * 4; ++k) splats.sh[i * 12 + k] = 0.3f * std::sin(1.7f * (i + 1) * (k + 1));
+  }
+  return splats;
+}
+
+TEST(Rasterize, ALargeSplatCentredOutsideTheImageIsDrawnWhereItReachesIn) {
+  // Centred 40% of the width left of the image (the old rule culled means beyond 15%) and also
+  // beyond the Jacobian's 1.3x clamp; wide enough to cover the left fifth of the image.
+  const View view = test_view(40, 30, 36);
+  const SplatCloud splats = splats_at_pixels(view, {{-16, 15, 3}}, 0.0f);
+  const ReferenceImage ref = render_reference(splats, view, {});
+  RenderOutput out;
+  RasterState state;
+  render(splats, view, {}, out, state);
+  double left = 0, right = 0, err = 0;
+  for (int row = 0; row < view.height; ++row) {
+    left += ref.alpha[row * view.width + 0];
+    right += ref.alpha[row * view.width + view.width - 1];
+  }
+  EXPECT_GT(left / view.height, 0.2) << "its visible part must be drawn";
+  EXPECT_LT(right / view.height, left / view.height);
+  for (std::size_t i = 0; i < ref.alpha.size(); ++i) err = std::max(err, std::abs(out.alpha[i] - ref.alpha[i]));
+  for (std::size_t i = 0; i < ref.rgb.size(); ++i) err = std::max(err, std::abs(out.rgb[i] - ref.rgb[i]));
+  EXPECT_LT(err, kMatchTolerance);
+  // A splat whose extent reaches no pixel centre is culled, as before.
+  const SplatCloud far = splats_at_pixels(view, {{-400, 15, 3}}, -3.0f);
+  render(far, view, {}, out, state);
+  for (const float a : out.alpha) EXPECT_EQ(a, 0.f);
 }
 
 TEST(Rasterize, TiledMatchesReference) {
@@ -197,6 +245,17 @@ TEST(RasterizeGradients, ViewDirectionPathOfTheMean) {
   o.log_scale_min = -2.0, o.log_scale_max = -1.5;
   o.dc_range = 0.2, o.rest_range = 1.0;
   check_gradients(random_splats(o), test_view(20, 18, 18), {}, 9);
+}
+
+TEST(RasterizeGradients, SplatsBeyondTheJacobianClamp) {
+  // Means outside each side of the image, beyond the 1.3x field of view where J is clamped, and
+  // one inside for contrast: the clamped branches of the backward pass.
+  const View view = test_view(24, 20, 22);
+  const SplatCloud splats =
+      splats_at_pixels(view, {{-6, 9, 3}, {31, 11, 2.5}, {10, -5, 3.5}, {13, 26, 3}, {12, 10, 4}}, -1.1f);
+  RenderSettings settings;
+  settings.background = {0.2f, 0.5f, 0.1f};
+  check_gradients(splats, view, settings, 17);
 }
 
 }  // namespace
