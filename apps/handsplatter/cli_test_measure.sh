@@ -19,5 +19,13 @@ grep -q "skipping .*broken.jpg" /tmp/hs_cli_err.$$ || { echo "FAIL: measure: no 
 check "measure: output inside the photos is refused" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/junk/out"
 check "measure: bad carving fraction" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out4" --carve-fraction 1.5
 check "measure: bad triangulation name" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out5" --triangulation magic
+mkdir -p "$measure_tmp/busy"
+flock "$measure_tmp/busy/.lock" sleep 60 &
+locker=$!
+for _ in $(seq 50); do flock -n "$measure_tmp/busy/.lock" true 2>/dev/null || break; sleep 0.1; done
+check "measure: a workspace another run holds is refused" 1 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/busy"
+grep -q "another run is using this output folder.*: $measure_tmp/busy$" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: measure: lock message"; cat /tmp/hs_cli_err.$$; fail=1; }
+kill "$locker"; wait "$locker" 2>/dev/null
 check "demo: --help" 0 "$bin" demo --help
 rm -rf "$measure_tmp"

@@ -1,8 +1,12 @@
 #include "handsplatter/core/file_util.h"
 
+#include <fcntl.h>
+#include <sys/file.h>
 #include <unistd.h>
 
 #include <atomic>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 #include <sstream>
 
@@ -63,6 +67,22 @@ std::string read_file(const std::filesystem::path& path) {
   buffer << in.rdbuf();
   if (in.bad()) throw Error("cannot read file", path.string());
   return std::move(buffer).str();
+}
+
+FileLock::FileLock(const std::filesystem::path& path, const std::string& busy) {
+  fd_ = ::open(path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd_ < 0) throw Error(std::string("cannot open the lock file (") + std::strerror(errno) + ")", path.string());
+  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+    const int error = errno;
+    ::close(fd_);
+    fd_ = -1;
+    if (error == EWOULDBLOCK) throw Error(busy, path.parent_path().string());
+    throw Error(std::string("cannot lock (") + std::strerror(error) + ")", path.string());
+  }
+}
+
+FileLock::~FileLock() {
+  if (fd_ >= 0) ::close(fd_);  // closing the only descriptor releases the lock
 }
 
 }  // namespace hs

@@ -22,4 +22,20 @@ void write_via_temp_path(const std::filesystem::path& path,
 // The whole file as bytes; hs::Error naming the file when it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
+// An exclusive lock (flock) on `path`, created when missing, held for the object's lifetime.
+// The kernel drops it when the process ends, however it ends (SIGKILL included), so a killed run
+// never leaves a stale lock behind. Throws hs::Error(`busy`, path) when another process (or
+// another FileLock in this one) holds it, and an hs::Error naming the path when it cannot be
+// opened.
+class FileLock {
+ public:
+  FileLock(const std::filesystem::path& path, const std::string& busy);
+  ~FileLock();
+  FileLock(const FileLock&) = delete;
+  FileLock& operator=(const FileLock&) = delete;
+
+ private:
+  int fd_ = -1;
+};
+
 }  // namespace hs

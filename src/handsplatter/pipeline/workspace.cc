@@ -73,7 +73,12 @@ Workspace::Workspace(std::filesystem::path root) : root_(std::move(root)) {
   }
   std::filesystem::create_directories(root_, ec);
   if (ec) throw Error("cannot create the output folder (" + ec.message() + ")", root_.string());
+  lock_ = std::make_unique<FileLock>(
+      root_ / ".lock",
+      "another run is using this output folder; wait for it to finish or choose another folder");
 }
+
+Workspace::~Workspace() = default;
 
 bool Workspace::is_current(const std::string& stage, const std::string& key) const {
   const auto stamp = stage_dir(stage) / kStamp;

@@ -4,7 +4,9 @@
 // of the stages it reads. A stage whose folder holds a stamp with the same key is skipped, so
 // changing a parameter re-runs only the stages it reaches. A stage is built in a hidden
 // `.NAME.partial` folder and renamed into place with its stamp only when it succeeded: a crash
-// leaves no folder that looks complete.
+// leaves no folder that looks complete. A Workspace holds the folder's lock (.lock) while it
+// lives: a second run on the same folder is refused with a clear error instead of the two
+// overwriting each other's stages.
 //
 //   Workspace ws(out);
 //   const std::string key = stage_key("masks", params, {landmarks_key});
@@ -16,11 +18,14 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
 
 namespace hs {
+
+class FileLock;
 
 // A stable digest (hex) of a stage's name, parameters and upstream keys.
 std::string stage_key(const std::string& stage, const nlohmann::json& parameters,
@@ -31,8 +36,10 @@ std::string files_digest(const std::vector<std::filesystem::path>& files);
 
 class Workspace {
  public:
-  // Creates the folder when needed; hs::Error when it cannot, or when it is a file.
+  // Creates the folder when needed; hs::Error when it cannot, when it is a file, or when another
+  // run holds its lock.
   explicit Workspace(std::filesystem::path root);
+  ~Workspace();
 
   const std::filesystem::path& root() const { return root_; }
   std::filesystem::path stage_dir(const std::string& stage) const { return root_ / stage; }
@@ -48,6 +55,7 @@ class Workspace {
 
  private:
   std::filesystem::path root_;
+  std::unique_ptr<FileLock> lock_;
 };
 
 }  // namespace hs

@@ -56,6 +56,22 @@ TEST(Workspace, DigestFollowsContent) {
   EXPECT_THROW(files_digest({root / "missing.jpg"}), Error);
   write_text_atomic(root / "file", "");
   EXPECT_THROW(Workspace(root / "file"), Error);
+}
+
+TEST(Workspace, ASecondRunOnTheSameFolderIsRefusedUntilTheFirstEnds) {
+  const auto root = fresh_dir("lock");
+  {
+    Workspace first(root);
+    try {
+      Workspace second(root);
+      FAIL() << "two workspaces on one folder";
+    } catch (const Error& e) {
+      EXPECT_NE(e.what_part().find("another run is using this output folder"), std::string::npos);
+      EXPECT_EQ(e.where(), root.string());
+    }
+    Workspace elsewhere(fresh_dir("lock_other"));  // other folders are not affected
+  }
+  Workspace again(root);  // released with the first
   std::filesystem::remove_all(root);
 }
 
