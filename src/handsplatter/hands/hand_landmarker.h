@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/hands/hand.h"
 #include "handsplatter/hands/landmark_model.h"
 #include "handsplatter/hands/palm_detector.h"
@@ -42,6 +43,7 @@ struct HandLandmarkerOptions {
   // Throws hs::UsageError naming the first option out of range.
   void check() const;
 };
+HS_DESCRIBE(HandLandmarkerOptions, max_hands, complexity, min_detection_confidence, min_presence_confidence, threads)
 
 // The intermediate results of one detect(), for dumps and investigations of a disagreement.
 struct HandTrace {

@@ -13,6 +13,7 @@
 #include <string_view>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/reconstruct/finger_fit.h"
 #include "handsplatter/reconstruct/hill_climb.h"
 #include "handsplatter/reconstruct/triangulate.h"
@@ -45,6 +46,7 @@ struct JointQcOptions {
   double min_view_share = 0.25;
   void check() const;
 };
+HS_DESCRIBE(JointQcOptions, max_reprojection_px, min_mask_agreement, min_views, min_view_share)
 
 struct JointEstimationOptions {
   PaperTriangulationOptions paper;
@@ -53,6 +55,7 @@ struct JointEstimationOptions {
   FingerFitOptions finger_fit;
   JointQcOptions qc;
 };
+HS_DESCRIBE(JointEstimationOptions, paper, robust, hill_climb, finger_fit, qc)
 
 struct PointEstimate {
   TriangulatedPoint triangulated;

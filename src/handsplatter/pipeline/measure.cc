@@ -43,12 +43,7 @@ void MeasureOptions::check() const {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
 using nlohmann::json;
-
-double seconds_since(Clock::time_point start) {
-  return std::chrono::duration<double>(Clock::now() - start).count();
-}
 
 json path_digest(const std::optional<std::filesystem::path>& path) {
   if (!path) return nullptr;
@@ -62,6 +57,47 @@ json path_digest(const std::optional<std::filesystem::path>& path) {
     return files_digest(files);
   }
   return files_digest({*path});
+}
+
+}  // namespace
+
+std::vector<StageParameters> stage_parameters(const MeasureOptions& o) {
+  // A file the user brings counts by its content: a replaced masks folder re-runs the masks.
+  return {{"images", {{"max_size", o.max_size}}},
+          {"poses",
+           {{"colmap_model", path_digest(o.colmap_model)},
+            {"transforms", path_digest(o.transforms)},
+            {"colmap", o.colmap},
+            {"min_registered", o.min_registered}}},
+          {"landmarks", {{"landmarker", o.landmarker}, {"recover", o.recover}, {"recovery", o.recovery}}},
+          {"masks", {{"masks", path_digest(o.masks)}, {"grabcut", o.grabcut}}},
+          {"splats", {{"splat_ply", path_digest(o.splat_ply)}, {"train", o.train}, {"train_size", o.train_size}}},
+          {"cloud", {{"carve", o.carve}}},
+          {"results",
+           {{"subject", o.subject},
+            {"hand", o.hand},
+            {"joints", o.joints},
+            {"triangulation", o.triangulation},
+            {"refinement", o.refinement},
+            {"definition", o.definition}}}};
+}
+
+std::vector<std::string> stage_keys(const MeasureOptions& options, const std::string& photos_digest) {
+  std::vector<std::string> keys;
+  std::string upstream = photos_digest;
+  for (const auto& stage : stage_parameters(options)) {
+    upstream = stage_key(stage.stage, stage.parameters, {upstream});
+    keys.push_back(upstream);
+  }
+  return keys;
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+double seconds_since(Clock::time_point start) {
+  return std::chrono::duration<double>(Clock::now() - start).count();
 }
 
 // Everything a run needs between stages, loaded from the workspace when a stage is skipped.
@@ -79,12 +115,8 @@ struct RunState {
 };
 
 // ---- images -------------------------------------------------------------------------------
-std::string stage_images(RunState& s, const std::filesystem::path& photos, const MeasureOptions& o) {
-  std::vector<std::filesystem::path> candidates;
-  for (const auto& p : candidate_photos(photos)) {
-    if (has_image_extension(p)) candidates.push_back(p);
-  }
-  const std::string key = stage_key("images", {{"max_size", o.max_size}}, {files_digest(candidates)});
+void stage_images(RunState& s, const std::string& key, const std::filesystem::path& photos,
+                  const MeasureOptions& o) {
   const bool reused = s.workspace.is_current("images", key);
   s.reused["images"] = reused;
   if (!reused) {
@@ -102,23 +134,10 @@ std::string stage_images(RunState& s, const std::filesystem::path& photos, const
   }
   log_info("images: " + std::to_string(s.photos.names.size()) + " photos at " +
            std::to_string(s.photos.width) + "x" + std::to_string(s.photos.height));
-  return key;
 }
 
 // ---- poses --------------------------------------------------------------------------------
-std::string stage_poses(RunState& s, const std::string& upstream, const MeasureOptions& o) {
-  const json params = {
-      {"colmap_model", path_digest(o.colmap_model)},
-      {"transforms", path_digest(o.transforms)},
-      {"matcher", static_cast<int>(o.colmap.matcher)},
-      {"sift_max_size", o.colmap.max_image_size},
-      {"sift_features", o.colmap.max_features},
-      {"camera_model", o.colmap.camera_model},
-      {"retry_below", o.colmap.retry_below},
-      {"retry_min_inliers", o.colmap.retry_min_inliers},
-      {"retry_min_inlier_ratio", o.colmap.retry_min_inlier_ratio},
-      {"min_registered", o.min_registered}};
-  const std::string key = stage_key("poses", params, {upstream});
+void stage_poses(RunState& s, const std::string& key, const MeasureOptions& o) {
   const auto images_dir = s.workspace.stage_dir("images");
   const bool reused = s.workspace.is_current("poses", key);
   s.reused["poses"] = reused;
@@ -155,7 +174,6 @@ std::string stage_poses(RunState& s, const std::string& upstream, const MeasureO
     s.joint.image_width.push_back(s.images.back().cols);
     s.joint.image_height.push_back(s.images.back().rows);
   }
-  return key;
 }
 
 // ---- landmarks ----------------------------------------------------------------------------
@@ -193,14 +211,7 @@ int recover_by_projection(RunState& s, ViewLandmarkFinder& finder, const Measure
   return recovered;
 }
 
-std::string stage_landmarks(RunState& s, const std::string& upstream, const MeasureOptions& o) {
-  const json params = {{"complexity", static_cast<int>(o.landmarker.complexity)},
-                       {"min_detection", o.landmarker.min_detection_confidence},
-                       {"min_presence", o.landmarker.min_presence_confidence},
-                       {"recover", o.recover},
-                       {"neighbours", o.recovery.max_neighbour_distance},
-                       {"recovery_presence", o.recovery.min_presence}};
-  const std::string key = stage_key("landmarks", params, {upstream});
+void stage_landmarks(RunState& s, const std::string& key, const MeasureOptions& o) {
   const std::size_t n = s.joint.registered.names.size();
   const bool reused = s.workspace.is_current("landmarks", key);
   s.reused["landmarks"] = reused;
@@ -255,18 +266,10 @@ std::string stage_landmarks(RunState& s, const std::string& upstream, const Meas
            " recovered from neighbours, " +
            std::to_string(summary["recovered_from_projection"].get<int>()) +
            " by projection, of " + std::to_string(n));
-  return key;
 }
 
 // ---- masks --------------------------------------------------------------------------------
-std::string stage_masks(RunState& s, const std::string& upstream, const MeasureOptions& o) {
-  const json params = {{"external", path_digest(o.masks)},
-                       {"sure", o.grabcut.sure_width},
-                       {"probable", o.grabcut.probable_width},
-                       {"margin", o.grabcut.margin},
-                       {"iterations", o.grabcut.iterations},
-                       {"max_side", o.grabcut.max_side}};
-  const std::string key = stage_key("masks", params, {upstream});
+void stage_masks(RunState& s, const std::string& key, const MeasureOptions& o) {
   const std::size_t n = s.joint.registered.names.size();
   const bool reused = s.workspace.is_current("masks", key);
   s.reused["masks"] = reused;
@@ -308,20 +311,10 @@ std::string stage_masks(RunState& s, const std::string& upstream, const MeasureO
     if (std::filesystem::exists(path)) s.joint.masks[v] = read_mask(path);
   }
   s.stages["masks"] = s.workspace.summary("masks");
-  return key;
 }
 
 // ---- splats ------------------------------------------------------------------------------
-json train_json(const MeasureOptions& o) {
-  const splat::TrainOptions& t = o.train;
-  return {{"iterations", t.iterations}, {"sh_degree", t.sh_degree}, {"seed", t.seed},
-          {"size", o.train_size}, {"downscales", t.downscales}, {"ssim_weight", t.ssim_weight},
-          {"alpha_weight", t.alpha_weight}, {"flatten_weight", t.flatten_weight}};
-}
-
-std::string stage_splats(RunState& s, const std::string& upstream, const MeasureOptions& o) {
-  const json params = {{"external", path_digest(o.splat_ply)}, {"train", train_json(o)}};
-  const std::string key = stage_key("splats", params, {upstream});
+void stage_splats(RunState& s, const std::string& key, const MeasureOptions& o) {
   const bool reused = s.workspace.is_current("splats", key);
   s.reused["splats"] = reused;
   if (!reused) {
@@ -368,15 +361,10 @@ std::string stage_splats(RunState& s, const std::string& upstream, const Measure
     s.splats = read_splat_ply(s.workspace.stage_dir("splats") / "splats.ply");
   }
   s.stages["splats"] = s.workspace.summary("splats");
-  return key;
 }
 
 // ---- cloud --------------------------------------------------------------------------------
-std::string stage_cloud(RunState& s, const std::string& upstream, const MeasureOptions& o) {
-  const json params = {{"fraction", o.carve.min_inside_fraction},
-                       {"min_views", o.carve.min_views},
-                       {"min_opacity", o.carve.min_opacity}};
-  const std::string key = stage_key("cloud", params, {upstream});
+void stage_cloud(RunState& s, const std::string& key, const MeasureOptions& o) {
   const bool reused = s.workspace.is_current("cloud", key);
   s.reused["cloud"] = reused;
   if (!reused) {
@@ -420,7 +408,6 @@ std::string stage_cloud(RunState& s, const std::string& upstream, const MeasureO
   s.joint.hand_points.clear();
   read_point_ply(s.workspace.stage_dir("cloud") / "hand_points.ply", s.joint.hand_points, unused);
   s.stages["cloud"] = s.workspace.summary("cloud");
-  return key;
 }
 
 // ---- joints and results -------------------------------------------------------------------
@@ -469,7 +456,7 @@ json row_json(const MeasuredAngle& r) {
           {"qc", r.qc}};
 }
 
-json stage_results(RunState& s, const std::string& upstream, const MeasureOptions& o,
+json stage_results(RunState& s, const std::string& key, const MeasureOptions& o,
                    const std::filesystem::path& photos) {
   const HandFrame frame = hand_frame(s.joint.hand_points);
   const DensityField field(s.joint.hand_points, frame);
@@ -527,36 +514,7 @@ json stage_results(RunState& s, const std::string& upstream, const MeasureOption
           {"hand_frame", {{"centroid", {frame.centroid.x(), frame.centroid.y(), frame.centroid.z()}},
                           {"axis", {frame.axis.x(), frame.axis.y(), frame.axis.z()}},
                           {"length", frame.length}}},
-          {"upstream_key", upstream}};
-}
-
-json options_json(const MeasureOptions& o) {
-  return {{"max_size", o.max_size},
-          {"triangulation", triangulation_name(o.triangulation)},
-          {"refinement", refinement_name(o.refinement)},
-          {"definition", angle_definition_name(o.definition)},
-          {"carve", {{"fraction", o.carve.min_inside_fraction},
-                     {"min_views", o.carve.min_views},
-                     {"min_opacity", o.carve.min_opacity}}},
-          {"paper_triangulation", {{"circle_px", o.joints.paper.circle_radius_px},
-                                   {"min_views", o.joints.paper.min_views}}},
-          {"robust_triangulation", {{"inlier_px", o.joints.robust.inlier_threshold_px},
-                                    {"huber_px", o.joints.robust.huber_px},
-                                    {"min_inlier_views", o.joints.robust.min_inlier_views}}},
-          {"hill_climb", {{"radius", o.joints.hill_climb.radius},
-                          {"iterations", o.joints.hill_climb.iterations},
-                          {"step", o.joints.hill_climb.step},
-                          {"directions", o.joints.hill_climb.directions},
-                          {"min_density", o.joints.hill_climb.min_density}}},
-          {"finger_fit", {{"search_radius", o.joints.finger_fit.search_radius},
-                          {"prior_sigma", o.joints.finger_fit.prior_sigma},
-                          {"huber", o.joints.finger_fit.huber},
-                          {"min_points_per_bone", o.joints.finger_fit.min_points_per_bone}}},
-          {"qc", {{"max_reprojection_px", o.joints.qc.max_reprojection_px},
-                  {"min_mask_agreement", o.joints.qc.min_mask_agreement},
-                  {"min_views", o.joints.qc.min_views},
-                  {"min_view_share", o.joints.qc.min_view_share}}},
-          {"train", train_json(o)}};
+          {"results_key", key}};
 }
 
 }  // namespace
@@ -572,28 +530,31 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
     throw UsageError("the output folder must not be inside the photo folder", out.string());
   }
   RunState s(out_abs);
+  std::vector<std::filesystem::path> candidates;
+  for (const auto& p : candidate_photos(photos_abs)) {
+    if (has_image_extension(p)) candidates.push_back(p);
+  }
+  const std::vector<std::string> keys = stage_keys(options, files_digest(candidates));
   auto timed = [&](const char* name, auto&& stage) {
     const auto start = Clock::now();
-    auto key = stage();
+    stage();
     s.timings[name] = seconds_since(start);
-    return key;
   };
-  const std::string k_images = timed("images", [&] { return stage_images(s, photos_abs, options); });
-  const std::string k_poses = timed("poses", [&] { return stage_poses(s, k_images, options); });
-  const std::string k_landmarks =
-      timed("landmarks", [&] { return stage_landmarks(s, k_poses, options); });
-  const std::string k_masks = timed("masks", [&] { return stage_masks(s, k_landmarks, options); });
-  const std::string k_splats = timed("splats", [&] { return stage_splats(s, k_masks, options); });
-  const std::string k_cloud = timed("cloud", [&] { return stage_cloud(s, k_splats, options); });
+  timed("images", [&] { stage_images(s, keys[0], photos_abs, options); });
+  timed("poses", [&] { stage_poses(s, keys[1], options); });
+  timed("landmarks", [&] { stage_landmarks(s, keys[2], options); });
+  timed("masks", [&] { stage_masks(s, keys[3], options); });
+  timed("splats", [&] { stage_splats(s, keys[4], options); });
+  timed("cloud", [&] { stage_cloud(s, keys[5], options); });
   const auto start = Clock::now();
-  json result = stage_results(s, k_cloud, options, photos_abs);
+  json result = stage_results(s, keys[6], options, photos_abs);
   s.timings["joints_and_angles"] = seconds_since(start);
   result["photos"] = photos_abs.string();
   result["skipped_photos"] = s.photos.skipped;
   result["stages"] = s.stages;
   result["timings_s"] = s.timings;
   result["stages_reused"] = s.reused;
-  result["options"] = options_json(options);
+  result["options"] = options;
   write_text_atomic(out_abs / "result.json", result.dump(2) + "\n");
   write_text_atomic(out_abs / "report.html", measure_report_html(result, s.figures));
   return result;

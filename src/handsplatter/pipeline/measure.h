@@ -18,7 +18,9 @@
 #include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
+#include <vector>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/goniometry/angles.h"
 #include "handsplatter/hands/hand_landmarker.h"
 #include "handsplatter/pipeline/joint_estimation.h"
@@ -61,6 +63,24 @@ struct MeasureOptions {
 
   void check() const;
 };
+HS_DESCRIBE(MeasureOptions, subject, hand, max_size, colmap_model, transforms, colmap, min_registered,
+            landmarker, recover, recovery, masks, grabcut, splat_ply, train, train_size, carve,
+            joints, triangulation, refinement, definition)
+
+// The stages in order, each with the options its key covers (a file or folder the user brings
+// as the digest of its content). Every option is in one stage's parameters: the description
+// above cannot miss a member, and the key test walks every option.
+struct StageParameters {
+  std::string stage;
+  nlohmann::json parameters;
+};
+std::vector<StageParameters> stage_parameters(const MeasureOptions& options);
+
+// The stages' keys in the same order, chained: each covers its stage's parameters and the key
+// before it; the first covers `photos_digest` (workspace.h files_digest of the photos). A
+// stage whose folder holds its key is reused, so an option reaches its stage and every later
+// one and none before.
+std::vector<std::string> stage_keys(const MeasureOptions& options, const std::string& photos_digest);
 
 // Runs (or resumes) the whole measurement; returns result.json's content.
 nlohmann::json run_measure(const std::filesystem::path& photos, const std::filesystem::path& out,

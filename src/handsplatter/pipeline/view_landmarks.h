@@ -18,6 +18,7 @@
 
 #include <opencv2/core.hpp>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/hands/hand.h"
 #include "handsplatter/hands/hand_landmarker.h"
 
@@ -47,6 +48,7 @@ struct RecoveryOptions {
   int max_neighbour_distance = 2;  // try found views up to this many positions away
   float min_presence = 0.5f;
 };
+HS_DESCRIBE(RecoveryOptions, max_neighbour_distance, min_presence)
 
 class ViewLandmarkFinder {
  public:

@@ -11,6 +11,7 @@
 #include <opencv2/core.hpp>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/reconstruct/posed_camera.h"
 
 namespace hs {
@@ -21,6 +22,7 @@ struct CarveOptions {
   double min_opacity = 0.0;          // opacity floor in [0, 1); 0 keeps every splat
   void check() const;                // hs::UsageError for out-of-range values
 };
+HS_DESCRIBE(CarveOptions, min_inside_fraction, min_views, min_opacity)
 
 // masks[k]: CV_8UC1, non-zero = hand, the size of views[k].camera. opacities: one per point in
 // [0, 1], or empty when there is no opacity (a plain point cloud). Returns the indices kept, in

@@ -28,6 +28,8 @@
 #include <string>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
+
 namespace hs {
 
 struct FingerFitOptions {
@@ -42,6 +44,7 @@ struct FingerFitOptions {
   // hs::UsageError for a value that is not positive (NaN included) or a count below 1.
   void check() const;
 };
+HS_DESCRIBE(FingerFitOptions, search_radius, prior_sigma, huber, min_points_per_bone, max_iterations)
 
 struct FingerFitReport {
   bool fitted = false;

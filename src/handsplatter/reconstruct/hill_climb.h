@@ -12,6 +12,8 @@
 #include <memory>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
+
 namespace hs {
 
 struct HillClimbOptions {
@@ -22,6 +24,7 @@ struct HillClimbOptions {
   int min_density = 1;    // m
   void check() const;
 };
+HS_DESCRIBE(HillClimbOptions, radius, iterations, step, directions, min_density)
 
 // The normalisation the paper works in: x_normalised = (x - centroid) / length.
 struct HandFrame {

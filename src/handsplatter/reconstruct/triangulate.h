@@ -14,6 +14,7 @@
 #include <string>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/reconstruct/posed_camera.h"
 
 namespace hs {
@@ -37,6 +38,7 @@ struct PaperTriangulationOptions {
   int min_views = 5;
   void check() const;
 };
+HS_DESCRIBE(PaperTriangulationOptions, circle_radius_px, min_views)
 
 struct RobustTriangulationOptions {
   double inlier_threshold_px = 10;
@@ -44,6 +46,7 @@ struct RobustTriangulationOptions {
   int min_inlier_views = 3;
   void check() const;
 };
+HS_DESCRIBE(RobustTriangulationOptions, inlier_threshold_px, huber_px, min_inlier_views)
 
 TriangulatedPoint triangulate_paper(const std::vector<Eigen::Vector3f>& hand_points,
                                     const std::vector<PosedCamera>& views,

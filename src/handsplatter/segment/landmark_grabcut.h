@@ -14,6 +14,8 @@
 #include <array>
 #include <opencv2/core.hpp>
 
+#include "handsplatter/core/describe.h"
+
 namespace hs {
 
 struct LandmarkGrabCutOptions {
@@ -27,6 +29,7 @@ struct LandmarkGrabCutOptions {
   int max_side = 320;            // GrabCut runs on the hand's region scaled to at most this
   void check() const;
 };
+HS_DESCRIBE(LandmarkGrabCutOptions, sure_width, probable_width, margin, iterations, max_side)
 
 // rgb: CV_8UC3. landmarks: 21 points in pixels (corner-origin). Returns CV_8UC1, 255 = hand.
 cv::Mat segment_hand(const cv::Mat& rgb, const std::array<Eigen::Vector2d, 21>& landmarks,

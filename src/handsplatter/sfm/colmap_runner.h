@@ -22,6 +22,7 @@
 #include <string>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/io/colmap_model.h"
 
 namespace hs {
@@ -43,6 +44,7 @@ struct ColmapOptions {
   double retry_min_inlier_ratio = 0.15;  // and Mapper.abs_pose_min_inlier_ratio (default 0.25)
   void check() const;
 };
+HS_DESCRIBE(ColmapOptions, binary, matcher, exhaustive_up_to, max_image_size, max_features, camera_model, threads, retry_below, retry_min_inliers, retry_min_inlier_ratio)
 
 struct SfmResult {
   ColmapModel model;                    // the largest model, in the original images' pixels

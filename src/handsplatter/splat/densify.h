@@ -13,6 +13,7 @@
 #include <random>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/io/splat_ply.h"
 #include "handsplatter/splat/adam.h"
 
@@ -25,6 +26,7 @@ struct DensifyOptions {
   float max_world_size = 0.1f;      // x extent; larger splats are pruned (after a reset)
   std::size_t max_splats = 200000;  // budget: the largest gradients win
 };
+HS_DESCRIBE(DensifyOptions, grad_threshold, percent_dense, prune_opacity, max_world_size, max_splats)
 
 // Accumulated image-space gradient statistics between densification steps.
 struct DensifyStats {

@@ -11,6 +11,7 @@
 #include <random>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/io/splat_ply.h"
 #include "handsplatter/splat/dataset.h"
 
@@ -21,6 +22,7 @@ struct InitOptions {
   std::size_t random_points = 20000;
   int sh_degree = 3;  // storage degree of the result (higher orders zero)
 };
+HS_DESCRIBE(InitOptions, min_points, random_points, sh_degree)
 
 // The point the training cameras' optical axes pass closest to (least squares), and the radius
 // of the region they see around it: the half field of view at that distance.

@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
 #include "handsplatter/io/splat_ply.h"
 #include "handsplatter/splat/dataset.h"
 #include "handsplatter/splat/densify.h"
@@ -53,6 +54,7 @@ struct TrainOptions {
   // hs::UsageError naming the option for an out-of-range value.
   void validate() const;
 };
+HS_DESCRIBE(TrainOptions, iterations, sh_degree, seed, holdout_every, downscales, ssim_weight, alpha_weight, flatten_weight, lr_means, lr_means_final, lr_log_scales, lr_rotations, lr_opacity, lr_sh_dc, densify_from, densify_every, densify_until, opacity_reset_share, densify, init)
 
 struct TrainStats {
   double seconds = 0;
