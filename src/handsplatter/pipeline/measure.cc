@@ -114,19 +114,31 @@ struct RunState {
   explicit RunState(const std::filesystem::path& out) : workspace(out) {}
 };
 
+// What every stage shares: reused when its folder holds `key`; else `build(dir)` fills a fresh
+// partial folder and returns the summary committed with it. Either way the reuse and the
+// summary are recorded for result.json. Returns whether the stage was reused.
+template <typename Build>
+bool run_stage(RunState& s, const std::string& name, const std::string& key, Build&& build) {
+  const bool reused = s.workspace.is_current(name, key);
+  s.reused[name] = reused;
+  if (!reused) {
+    const json summary = build(s.workspace.begin(name));
+    s.workspace.commit(name, key, summary);
+  }
+  s.stages[name] = s.workspace.summary(name);
+  return reused;
+}
+
 // ---- images -------------------------------------------------------------------------------
 void stage_images(RunState& s, const std::string& key, const std::filesystem::path& photos,
                   const MeasureOptions& o) {
-  const bool reused = s.workspace.is_current("images", key);
-  s.reused["images"] = reused;
-  if (!reused) {
-    const auto dir = s.workspace.begin("images");
+  const bool reused = run_stage(s, "images", key, [&](const std::filesystem::path& dir) -> json {
     s.photos = ingest_photos(photos, dir, o.max_size);
-    s.workspace.commit("images", key,
-                       {{"names", s.photos.names}, {"width", s.photos.width},
-                        {"height", s.photos.height}, {"skipped", s.photos.skipped}});
-  } else {
-    const json summary = s.workspace.summary("images");
+    return {{"names", s.photos.names}, {"width", s.photos.width}, {"height", s.photos.height},
+            {"skipped", s.photos.skipped}};
+  });
+  if (reused) {
+    const json& summary = s.stages["images"];
     s.photos.names = summary["names"].get<std::vector<std::string>>();
     s.photos.width = summary["width"];
     s.photos.height = summary["height"];
@@ -139,10 +151,7 @@ void stage_images(RunState& s, const std::string& key, const std::filesystem::pa
 // ---- poses --------------------------------------------------------------------------------
 void stage_poses(RunState& s, const std::string& key, const MeasureOptions& o) {
   const auto images_dir = s.workspace.stage_dir("images");
-  const bool reused = s.workspace.is_current("poses", key);
-  s.reused["poses"] = reused;
-  if (!reused) {
-    const auto dir = s.workspace.begin("poses");
+  run_stage(s, "poses", key, [&](const std::filesystem::path& dir) {
     ColmapModel model;
     std::string source;
     json sfm = json::object();
@@ -165,10 +174,9 @@ void stage_poses(RunState& s, const std::string& key, const MeasureOptions& o) {
     json summary = {{"source", source}, {"registered", s.joint.registered.names.size()},
                     {"total", s.photos.names.size()}};
     summary.update(sfm);
-    s.workspace.commit("poses", key, summary);
-  }
+    return summary;
+  });
   s.joint.registered = load_registered_views(s.workspace.stage_dir("poses"));
-  s.stages["poses"] = s.workspace.summary("poses");
   for (const auto& name : s.joint.registered.names) {
     s.images.push_back(read_image_rgb(s.workspace.stage_dir("poses") / "images" / name));
     s.joint.image_width.push_back(s.images.back().cols);
@@ -213,10 +221,7 @@ int recover_by_projection(RunState& s, ViewLandmarkFinder& finder, const Measure
 
 void stage_landmarks(RunState& s, const std::string& key, const MeasureOptions& o) {
   const std::size_t n = s.joint.registered.names.size();
-  const bool reused = s.workspace.is_current("landmarks", key);
-  s.reused["landmarks"] = reused;
-  if (!reused) {
-    const auto dir = s.workspace.begin("landmarks");
+  const bool reused = run_stage(s, "landmarks", key, [&](const std::filesystem::path& dir) -> json {
     ViewLandmarkFinder finder(o.landmarker);
     s.joint.landmarks.assign(n, {});
     Progress progress("landmarks", n);
@@ -252,15 +257,13 @@ void stage_landmarks(RunState& s, const std::string& key, const MeasureOptions& 
                       " views (is the hand in the photos, well lit, not cut off?)",
                   s.workspace.root().string());
     }
-    s.workspace.commit("landmarks", key,
-                       {{"views", n}, {"detected", detected},
-                        {"recovered_from_neighbours", from_neighbours},
-                        {"recovered_from_projection", from_projection}});
-  } else {
+    return {{"views", n}, {"detected", detected}, {"recovered_from_neighbours", from_neighbours},
+            {"recovered_from_projection", from_projection}};
+  });
+  if (reused) {
     s.joint.landmarks = load_view_landmarks(s.workspace.stage_dir("landmarks"), s.joint.registered.names);
   }
-  const json summary = s.workspace.summary("landmarks");
-  s.stages["landmarks"] = summary;
+  const json& summary = s.stages["landmarks"];
   log_info("landmarks: hand found in " + std::to_string(summary["detected"].get<int>()) +
            " views by detection, " + std::to_string(summary["recovered_from_neighbours"].get<int>()) +
            " recovered from neighbours, " +
@@ -271,10 +274,7 @@ void stage_landmarks(RunState& s, const std::string& key, const MeasureOptions& 
 // ---- masks --------------------------------------------------------------------------------
 void stage_masks(RunState& s, const std::string& key, const MeasureOptions& o) {
   const std::size_t n = s.joint.registered.names.size();
-  const bool reused = s.workspace.is_current("masks", key);
-  s.reused["masks"] = reused;
-  if (!reused) {
-    const auto dir = s.workspace.begin("masks");
+  run_stage(s, "masks", key, [&](const std::filesystem::path& dir) -> json {
     Progress progress("masks", n);
     int made = 0;
     for (std::size_t v = 0; v < n; ++v) {
@@ -303,22 +303,18 @@ void stage_masks(RunState& s, const std::string& key, const MeasureOptions& o) {
     }
     progress.finish();
     if (made == 0) throw Error("no view has a hand mask", o.masks ? o.masks->string() : "masks");
-    s.workspace.commit("masks", key, {{"views_with_mask", made}, {"views", n}});
-  }
+    return {{"views_with_mask", made}, {"views", n}};
+  });
   s.joint.masks.assign(n, cv::Mat());
   for (std::size_t v = 0; v < n; ++v) {
     const auto path = s.workspace.stage_dir("masks") / s.joint.registered.names[v];
     if (std::filesystem::exists(path)) s.joint.masks[v] = read_mask(path);
   }
-  s.stages["masks"] = s.workspace.summary("masks");
 }
 
 // ---- splats ------------------------------------------------------------------------------
 void stage_splats(RunState& s, const std::string& key, const MeasureOptions& o) {
-  const bool reused = s.workspace.is_current("splats", key);
-  s.reused["splats"] = reused;
-  if (!reused) {
-    const auto dir = s.workspace.begin("splats");
+  const bool reused = run_stage(s, "splats", key, [&](const std::filesystem::path& dir) -> json {
     if (o.splat_ply) {
       s.splats = read_splat_ply(*o.splat_ply);
     } else {
@@ -355,20 +351,14 @@ void stage_splats(RunState& s, const std::string& key, const MeasureOptions& o) 
       progress.finish();
     }
     write_splat_ply(s.splats, dir / "splats.ply");
-    s.workspace.commit("splats", key, {{"splats", s.splats.size()},
-                                       {"source", o.splat_ply ? o.splat_ply->string() : "trained"}});
-  } else {
-    s.splats = read_splat_ply(s.workspace.stage_dir("splats") / "splats.ply");
-  }
-  s.stages["splats"] = s.workspace.summary("splats");
+    return {{"splats", s.splats.size()}, {"source", o.splat_ply ? o.splat_ply->string() : "trained"}};
+  });
+  if (reused) s.splats = read_splat_ply(s.workspace.stage_dir("splats") / "splats.ply");
 }
 
 // ---- cloud --------------------------------------------------------------------------------
 void stage_cloud(RunState& s, const std::string& key, const MeasureOptions& o) {
-  const bool reused = s.workspace.is_current("cloud", key);
-  s.reused["cloud"] = reused;
-  if (!reused) {
-    const auto dir = s.workspace.begin("cloud");
+  run_stage(s, "cloud", key, [&](const std::filesystem::path& dir) -> json {
     std::vector<Eigen::Vector3f> means(s.splats.size());
     std::vector<float> opacity(s.splats.size());
     for (std::size_t i = 0; i < s.splats.size(); ++i) {
@@ -402,12 +392,11 @@ void stage_cloud(RunState& s, const std::string& key, const MeasureOptions& o) {
                   s.workspace.stage_dir("masks").string());
     }
     write_point_ply(hand, colours, dir / "hand_points.ply");
-    s.workspace.commit("cloud", key, {{"points", hand.size()}, {"splats", means.size()}});
-  }
+    return {{"points", hand.size()}, {"splats", means.size()}};
+  });
   std::vector<std::array<std::uint8_t, 3>> unused;
   s.joint.hand_points.clear();
   read_point_ply(s.workspace.stage_dir("cloud") / "hand_points.ply", s.joint.hand_points, unused);
-  s.stages["cloud"] = s.workspace.summary("cloud");
 }
 
 // ---- joints and results -------------------------------------------------------------------
