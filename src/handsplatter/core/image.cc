@@ -21,9 +21,12 @@ cv::Mat decode(const std::filesystem::path& path, int flags) {
   if (!std::filesystem::exists(path, ec)) throw Error("image file not found", path.string());
   if (!std::filesystem::is_regular_file(path, ec)) throw Error("not a regular file", path.string());
   if (std::filesystem::file_size(path, ec) == 0) throw Error("image file is empty", path.string());
+  bool jpeg = false;
   {
     std::ifstream probe(path, std::ios::binary);
     if (!probe) throw Error("cannot open image file (permissions?)", path.string());
+    char magic[2] = {};
+    jpeg = probe.read(magic, 2) && magic[0] == '\xFF' && magic[1] == '\xD8';
   }
   const auto previous = cv::utils::logging::getLogLevel();
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_SILENT);
@@ -38,6 +41,9 @@ cv::Mat decode(const std::filesystem::path& path, int flags) {
   cv::utils::logging::setLogLevel(previous);
   if (!known_format) throw Error("not an image format HandSplatter can read", path.string());
   if (image.empty()) throw Error("cannot decode image (corrupt or truncated file)", path.string());
+  if (jpeg && !jpeg_is_complete(read_file(path))) {
+    throw Error("truncated JPEG: the file ends before the image does (copy it again)", path.string());
+  }
   return image;
 }
 
@@ -53,6 +59,34 @@ cv::Mat to_8bit(const cv::Mat& image) {
   return out;
 }
 }  // namespace
+
+bool jpeg_is_complete(std::string_view bytes) {
+  const auto byte = [&](std::size_t i) { return static_cast<unsigned char>(bytes[i]); };
+  const std::size_t n = bytes.size();
+  if (n < 2 || byte(0) != 0xFF || byte(1) != 0xD8) return true;
+  std::size_t pos = 2;
+  while (pos + 1 < n) {
+    if (byte(pos) != 0xFF) return false;  // not at a marker: damaged
+    const unsigned char marker = byte(pos + 1);
+    if (marker == 0xFF) {                 // fill byte
+      ++pos;
+      continue;
+    }
+    if (marker == 0xD9) return true;
+    if (marker == 0x01 || (marker >= 0xD0 && marker <= 0xD7)) {  // no length field
+      pos += 2;
+      continue;
+    }
+    if (pos + 3 >= n) return false;
+    const std::size_t length = (static_cast<std::size_t>(byte(pos + 2)) << 8) | byte(pos + 3);
+    if (length < 2 || pos + 2 + length > n) return false;
+    pos += 2 + length;
+    // Entropy-coded data stuffs every 0xFF data byte (FF 00), so FF D9 after the first scan's
+    // header is the end of the image, wherever later scans (progressive JPEG) put it.
+    if (marker == 0xDA) return bytes.find("\xFF\xD9", pos) != std::string_view::npos;
+  }
+  return false;
+}
 
 cv::Mat read_image_rgb(const std::filesystem::path& path) {
   // IMREAD_COLOR applies the EXIF orientation (IMREAD_UNCHANGED would not) and drops alpha.

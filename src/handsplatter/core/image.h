@@ -7,10 +7,17 @@
 #pragma once
 
 #include <filesystem>
+#include <string_view>
 #include <opencv2/core.hpp>
 #include <vector>
 
 namespace hs {
+
+// Whether JPEG bytes hold their whole primary image: the end-of-image marker follows the first
+// scan. libjpeg decodes a file cut short without an error (the rest comes out grey), so a photo
+// copied half way would otherwise be measured. Bytes that are not a JPEG count as complete
+// (other decoders report their own truncation). Never reads past `bytes`.
+bool jpeg_is_complete(std::string_view bytes);
 
 cv::Mat read_image_rgb(const std::filesystem::path& path);
 // Any non-zero-ish pixel (> 127 after conversion to grey) is hand.

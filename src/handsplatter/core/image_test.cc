@@ -105,6 +105,23 @@ TEST_F(ImageTest, BadFilesGiveClearErrors) {
   }
   std::ofstream(dir_ / "cut.png", std::ios::binary) << bytes.substr(0, bytes.size() / 2);
   EXPECT_EQ(message_for(dir_ / "cut.png"), "cannot decode image (corrupt or truncated file)");
+
+  // libjpeg decodes a cut JPEG without complaint (grey below the cut): the marker check refuses it.
+  write_image(dir_ / "whole.jpg", gradient_rgb(64, 64));
+  {
+    std::ifstream in(dir_ / "whole.jpg", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  EXPECT_TRUE(jpeg_is_complete(bytes));
+  EXPECT_EQ(read_image_rgb(dir_ / "whole.jpg").cols, 64);
+  for (const std::size_t keep : {bytes.size() - 2, bytes.size() * 2 / 3, std::size_t{300}, std::size_t{3}}) {
+    EXPECT_FALSE(jpeg_is_complete(std::string_view(bytes).substr(0, keep))) << keep;
+  }
+  std::ofstream(dir_ / "cut.jpg", std::ios::binary) << bytes.substr(0, bytes.size() * 2 / 3);
+  EXPECT_EQ(message_for(dir_ / "cut.jpg"), "truncated JPEG: the file ends before the image does (copy it again)");
+  // Data after the image (a phone's appended motion-photo video) does not make it incomplete.
+  EXPECT_TRUE(jpeg_is_complete(bytes + std::string(1000, '\x42')));
+  EXPECT_TRUE(jpeg_is_complete("not a jpeg"));
 }
 
 TEST_F(ImageTest, MaskIsBinary) {

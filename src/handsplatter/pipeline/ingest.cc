@@ -27,17 +27,35 @@ std::vector<std::filesystem::path> candidate_photos(const std::filesystem::path&
   return files;
 }
 
+namespace {
+
+// iPhones store HEIC by default; OpenCV from Debian cannot decode it.
+constexpr const char* kHeifAdvice =
+    "HEIC/HEIF photos cannot be read: export them as JPEG (on an iPhone, Settings > Camera > "
+    "Formats > Most Compatible takes JPEG from then on)";
+
+bool is_heif(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return ext == ".heic" || ext == ".heif" || ext == ".hif";
+}
+
+}  // namespace
+
 IngestedPhotos ingest_photos(const std::filesystem::path& folder,
                              const std::filesystem::path& out_folder, int max_side) {
   if (max_side < 64) throw UsageError("the image size cap is too small", "--max-size");
   IngestedPhotos result;
+  int heif = 0;
   std::set<std::string> taken;
   std::filesystem::path first_photo;
   for (const auto& file : candidate_photos(folder)) {
     if (file.filename().string().front() == '.') continue;  // .DS_Store and friends
     if (!has_image_extension(file)) {
-      result.skipped.push_back(file.string() + ": not an image file");
-      log_warning("skipping " + file.string() + ": not an image file");
+      const std::string why = is_heif(file) ? kHeifAdvice : "not an image file";
+      result.skipped.push_back(file.string() + ": " + why);
+      log_warning("skipping " + file.string() + ": " + why);
+      if (is_heif(file)) ++heif;
       continue;
     }
     cv::Mat rgb;
@@ -76,7 +94,9 @@ IngestedPhotos ingest_photos(const std::filesystem::path& folder,
     result.sources.push_back(file);
   }
   if (result.names.empty()) {
-    throw Error("no readable photos in the folder (expected .jpg, .png, .tif, ...)",
+    throw Error(heif > 0 ? "no readable photos in the folder: " + std::to_string(heif) +
+                               " are HEIC/HEIF, " + kHeifAdvice
+                         : std::string("no readable photos in the folder (expected .jpg, .png, .tif, ...)"),
                 folder.string());
   }
   return result;

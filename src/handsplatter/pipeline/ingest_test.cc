@@ -55,5 +55,43 @@ TEST_F(IngestTest, ClearErrors) {
   EXPECT_THROW(ingest_photos(root_ / "photos", root_ / "out", 1000), Error);  // a.png + a.jpg
 }
 
+TEST_F(IngestTest, HeicPhotosAreNamedWithWhatToDo) {
+  std::ofstream(root_ / "photos" / "IMG_0001.HEIC") << "....ftypheic";
+  try {
+    ingest_photos(root_ / "photos", root_ / "out", 200);
+    FAIL() << "HEIC only";
+  } catch (const Error& e) {
+    EXPECT_NE(e.what_part().find("1 are HEIC/HEIF, HEIC/HEIF photos cannot be read: export them as JPEG"),
+              std::string::npos)
+        << e.what_part();
+  }
+  photo("a.jpg", 400, 300);
+  const IngestedPhotos got = ingest_photos(root_ / "photos", root_ / "out", 200);
+  ASSERT_EQ(got.skipped.size(), 1u);
+  EXPECT_NE(got.skipped[0].find("export them as JPEG"), std::string::npos);
+}
+
+TEST_F(IngestTest, TruncatedJpegAmongGoodPhotosIsSkippedAndPathsMayHaveSpacesAndAccents) {
+  const auto photos = root_ / "Patient Zoë 1" / "fotos ñ";
+  std::filesystem::create_directories(photos);
+  cv::Mat gradient(300, 400, CV_8UC3);
+  for (int r = 0; r < gradient.rows; ++r) {
+    for (int c = 0; c < gradient.cols; ++c) gradient.at<cv::Vec3b>(r, c) = cv::Vec3b(r % 256, c % 256, 90);
+  }
+  write_image(photos / "a.jpg", gradient);
+  write_image(photos / "b.jpg", gradient);
+  std::string bytes;
+  {
+    std::ifstream in(photos / "b.jpg", std::ios::binary);
+    bytes.assign(std::istreambuf_iterator<char>(in), {});
+  }
+  std::ofstream(photos / "c.jpg", std::ios::binary) << bytes.substr(0, bytes.size() / 3);
+  std::filesystem::create_directories(root_ / "out ü");
+  const IngestedPhotos got = ingest_photos(photos, root_ / "out ü", 400);
+  EXPECT_EQ(got.names, (std::vector<std::string>{"a.png", "b.png"}));
+  ASSERT_EQ(got.skipped.size(), 1u);
+  EXPECT_NE(got.skipped[0].find("c.jpg"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace hs
