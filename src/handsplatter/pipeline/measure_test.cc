@@ -26,6 +26,11 @@ MeasureOptions quick_options() {
   return o;
 }
 
+std::string read_text(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), {});
+}
+
 std::map<std::string, std::filesystem::file_time_type> stamps(const std::filesystem::path& out) {
   std::map<std::string, std::filesystem::file_time_type> t;
   for (const char* stage : {"images", "poses", "landmarks", "masks", "splats", "cloud"}) {
@@ -82,6 +87,16 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
   const double mae = sum_abs / matching.pairs.size();
   RecordProperty("mae_deg", std::to_string(mae));
   EXPECT_LT(mae, 10.0);
+
+  // The same photos and options in a fresh workspace give the same numbers, to the byte (with
+  // the cameras fixed: COLMAP's own repeatability is the poses stage's matter).
+  const auto again = std::filesystem::temp_directory_path() / "hs_measure_test_again";
+  std::filesystem::remove_all(again);
+  run_measure(photos, again, quick_options());
+  for (const char* file : {"angles.csv", "angles_all.csv"}) {
+    EXPECT_EQ(read_text(out / file), read_text(again / file)) << file;
+  }
+  std::filesystem::remove_all(again);
 
   // A re-run with the same inputs runs no stage again.
   const auto before = stamps(out);
