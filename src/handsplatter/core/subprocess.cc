@@ -6,7 +6,10 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <chrono>
+#include <csignal>
 #include <cstdlib>
+#include <thread>
 #include <deque>
 #include <fstream>
 
@@ -36,8 +39,24 @@ std::optional<std::filesystem::path> find_executable(const std::string& name) {
   return std::nullopt;
 }
 
+namespace {
+
+// waitpid with a deadline: false when it passed (the child still runs).
+bool wait_until(pid_t pid, int& status, std::chrono::steady_clock::time_point deadline) {
+  for (;;) {
+    const pid_t done = waitpid(pid, &status, WNOHANG);
+    if (done == pid) return true;
+    if (done < 0 && errno != EINTR) return true;  // not our child any more: nothing to wait for
+    if (std::chrono::steady_clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(std::chrono::milliseconds(20));
+  }
+}
+
+}  // namespace
+
 ProcessResult run_process(const std::vector<std::string>& argv, const std::filesystem::path& log,
-                          const std::vector<std::pair<std::string, std::string>>& extra_env) {
+                          const std::vector<std::pair<std::string, std::string>>& extra_env,
+                          std::optional<double> timeout_s) {
   ProcessResult result;
   if (argv.empty()) return result;
   const auto executable = find_executable(argv[0]);
@@ -74,8 +93,21 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::files
   if (spawned != 0) return result;
   result.started = true;
   int status = 0;
-  while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) return result;
+  if (timeout_s) {
+    using namespace std::chrono;
+    const auto deadline = steady_clock::now() + duration_cast<steady_clock::duration>(duration<double>(*timeout_s));
+    if (!wait_until(pid, status, deadline)) {
+      result.timed_out = true;
+      kill(pid, SIGTERM);
+      if (!wait_until(pid, status, steady_clock::now() + seconds(5))) {
+        kill(pid, SIGKILL);
+        waitpid(pid, &status, 0);
+      }
+    }
+  } else {
+    while (waitpid(pid, &status, 0) < 0) {
+      if (errno != EINTR) return result;
+    }
   }
   if (WIFEXITED(status)) {
     result.exit_code = WEXITSTATUS(status);

@@ -2,6 +2,9 @@
 
 #include <gtest/gtest.h>
 
+#include <chrono>
+#include <csignal>
+
 #include "handsplatter/core/file_util.h"
 
 namespace hs {
@@ -25,6 +28,24 @@ TEST(Subprocess, MissingProgramIsNotStarted) {
   EXPECT_TRUE(find_executable("sh").has_value());
   const auto result = run_process({"hs-no-such-program"}, "/dev/null");
   EXPECT_FALSE(result.started);
+}
+
+TEST(Subprocess, AProgramPastItsTimeLimitIsStopped) {
+  const auto start = std::chrono::steady_clock::now();
+  const auto result = run_process({"sh", "-c", "sleep 30"}, "/dev/null", {}, 0.3);
+  const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
+  EXPECT_TRUE(result.started);
+  EXPECT_TRUE(result.timed_out);
+  EXPECT_EQ(result.exit_code, 128 + SIGTERM);
+  EXPECT_LT(seconds, 5.0);
+  // One that ignores SIGTERM is killed.
+  const auto stubborn = run_process({"sh", "-c", "trap '' TERM; sleep 30"}, "/dev/null", {}, 0.3);
+  EXPECT_TRUE(stubborn.timed_out);
+  EXPECT_EQ(stubborn.exit_code, 128 + SIGKILL);
+  // Within its limit nothing changes.
+  const auto quick = run_process({"sh", "-c", "exit 4"}, "/dev/null", {}, 10.0);
+  EXPECT_FALSE(quick.timed_out);
+  EXPECT_EQ(quick.exit_code, 4);
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "handsplatter/sfm/colmap_runner.h"
 
+#include <cstdio>
 #include <fstream>
 
 #include "handsplatter/core/error.h"
@@ -15,6 +16,7 @@ void ColmapOptions::check() const {
   if (!(retry_below >= 0 && retry_below <= 1)) {
     throw UsageError("the registered fraction that triggers a retry must be within 0-1", "colmap options");
   }
+  if (!(step_timeout_s > 0)) throw UsageError("the COLMAP step time limit must be positive", "colmap options");
   if (retry_min_inliers < 4) throw UsageError("a pose needs at least 4 inliers", "colmap options");
   if (!(retry_min_inlier_ratio > 0 && retry_min_inlier_ratio < 1)) {
     throw UsageError("the retry's inlier ratio must be within 0-1", "colmap options");
@@ -42,8 +44,16 @@ class ColmapSession {
     }
     args.insert(args.begin(), {options_.binary, command});
     // Qt must not look for a display: COLMAP links it even for the command-line tools.
-    const ProcessResult result = run_process(args, log_, {{"QT_QPA_PLATFORM", "offscreen"}});
+    const ProcessResult result =
+        run_process(args, log_, {{"QT_QPA_PLATFORM", "offscreen"}}, options_.step_timeout_s);
     if (!result.started) throw Error("cannot run COLMAP", options_.binary);
+    if (result.timed_out) {
+      char limit[32];
+      std::snprintf(limit, sizeof limit, "%g", options_.step_timeout_s);
+      throw Error("colmap " + command + " did not finish within " + limit +
+                      " s and was stopped (hung?); its log ends:\n" + tail_of_file(log_, 8),
+                  log_.string());
+    }
     if (result.exit_code != 0) {
       throw Error("colmap " + command + " failed with exit code " +
                       std::to_string(result.exit_code) + "; its log ends:\n" +

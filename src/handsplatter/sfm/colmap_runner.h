@@ -39,12 +39,15 @@ struct ColmapOptions {
   int max_features = 2048;
   std::string camera_model = "SIMPLE_RADIAL";
   int threads = -1;                   // -1: COLMAP's default (all cores)
+  // A step of a 15-30 photo capture takes minutes; one still running after an hour has hung
+  // (the error says so and quotes its log) instead of holding the run forever.
+  double step_timeout_s = 3600;
   double retry_below = 0.9;           // registered fraction that triggers the retry; 0: never
   int retry_min_inliers = 15;         // the retry's Mapper.abs_pose_min_num_inliers (default 30)
   double retry_min_inlier_ratio = 0.15;  // and Mapper.abs_pose_min_inlier_ratio (default 0.25)
   void check() const;
 };
-HS_DESCRIBE(ColmapOptions, binary, matcher, exhaustive_up_to, max_image_size, max_features, camera_model, threads, retry_below, retry_min_inliers, retry_min_inlier_ratio)
+HS_DESCRIBE(ColmapOptions, binary, matcher, exhaustive_up_to, max_image_size, max_features, camera_model, threads, step_timeout_s, retry_below, retry_min_inliers, retry_min_inlier_ratio)
 
 struct SfmResult {
   ColmapModel model;                    // the largest model, in the original images' pixels
@@ -56,7 +59,7 @@ struct SfmResult {
 };
 
 // `image_names` are file names inside `image_folder`. Throws hs::Error when COLMAP is missing,
-// a step fails, or no model is produced.
+// a step fails or runs past `step_timeout_s`, or no model is produced.
 SfmResult run_colmap(const std::filesystem::path& image_folder,
                      const std::vector<std::string>& image_names,
                      const std::filesystem::path& workspace, const ColmapOptions& options);

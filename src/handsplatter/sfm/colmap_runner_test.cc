@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include <fstream>
+
 #include <Eigen/Geometry>
 
 #include "handsplatter/core/error.h"
@@ -84,6 +86,43 @@ TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
   never.retry_below = 0;
   EXPECT_FALSE(run_colmap(dir / "images", names, dir / "ws", never).retried);
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "database_retry.db"));  // a re-run starts over
+}
+
+// A COLMAP that crashes or hangs, stood in for by a script in the binary's place.
+TEST(ColmapRunner, ACrashingOrHangingColmapIsAClearError) {
+  const auto dir = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_faults";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  auto script = [&](const std::string& name, const std::string& body) {
+    const auto path = dir / name;
+    std::ofstream(path) << "#!/bin/sh\n" << body << "\n";
+    std::filesystem::permissions(path, std::filesystem::perms::owner_all);
+    return path.string();
+  };
+  const auto names = names_in(capture_dir() / "images");
+  ColmapOptions crash;
+  crash.binary = script("crash", "echo 'reading images'; kill -SEGV $$");
+  try {
+    run_colmap(capture_dir() / "images", names, dir / "ws1", crash);
+    FAIL() << "a crash must be an error";
+  } catch (const Error& e) {
+    EXPECT_NE(e.what_part().find("colmap feature_extractor failed with exit code 139"), std::string::npos)
+        << e.what_part();
+    EXPECT_NE(e.what_part().find("reading images"), std::string::npos) << "quotes the log";
+    EXPECT_EQ(e.where(), (dir / "ws1" / "colmap.log").string());
+  }
+  ColmapOptions hang;
+  hang.binary = script("hang", "sleep 60");
+  hang.step_timeout_s = 0.5;
+  try {
+    run_colmap(capture_dir() / "images", names, dir / "ws2", hang);
+    FAIL() << "a hang must be an error";
+  } catch (const Error& e) {
+    EXPECT_NE(e.what_part().find("colmap feature_extractor did not finish within 0.5 s and was stopped"),
+              std::string::npos)
+        << e.what_part();
+  }
+  std::filesystem::remove_all(dir);
 }
 
 TEST(ColmapRunner, ImagesWithoutTextureRegisterNothing) {
