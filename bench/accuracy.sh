@@ -19,6 +19,8 @@
 # OUT/poses/      the same per pose of the cohort (rest, random, hyperextended) for three methods
 # OUT/table1_*.txt  the paper's Table I (`handsplatter sweep`) for the paper's and our methods
 # OUT/registered.csv  views COLMAP registered per subject (the pipeline needs >= 90%)
+# OUT/pose_accuracy.csv  per subject, COLMAP's camera centre and rotation errors against the truth
+#                 after a similarity (bench/pose_accuracy.sh)
 # OUT/summary.md  the tables BENCHMARKS.md quotes
 #
 # Only the photos are given to `measure`, plus the hand (left/right), which a clinician knows.
@@ -136,6 +138,7 @@ TRUTH=$COHORT/truth_angles.csv
 mkdir -p "$OUT/methods"
 render "$COHORT" "$N" "$REALISM" "$ANATOMY"
 measure_all "$COHORT" "$OUT"
+HS=$HS bash "$(dirname "$0")/pose_accuracy.sh" "$COHORT" "$OUT/measure" > "$OUT/pose_accuracy.csv"
 
 shopt -s nullglob
 tables=("$OUT"/measure/*/angles_all.csv)
@@ -183,6 +186,17 @@ row() {  # agreement.csv grouping -> markdown rows (a dash row when there is not
 {
   echo "Cohort: $COHORT ($(ls -d "$COHORT"/subject_*/ | wc -l) subjects, realism $REALISM, anatomy $ANATOMY, mix $MIX); measured: ${#tables[@]}; failures: $(wc -l < "$OUT/failures.txt")"
   echo "COLMAP: $(registration "$OUT")"
+  python3 - "$OUT/pose_accuracy.csv" <<'PY'
+import csv, statistics, sys
+rows = list(csv.DictReader(open(sys.argv[1])))
+if rows:
+    print(f"Camera poses after a similarity: median over subjects of each subject's median centre error "
+          f"{statistics.median(float(r['median_centre_mm']) for r in rows):.2f} mm (worst view "
+          f"{max(float(r['max_centre_mm']) for r in rows):.1f} mm), rotation "
+          f"{statistics.median(float(r['median_rotation_deg']) for r in rows):.2f}° (worst view "
+          f"{max(float(r['max_rotation_deg']) for r in rows):.2f}°); looser mappings ran on "
+          f"{sum(int(r['retries']) > 0 for r in rows)} of {len(rows)} subjects")
+PY
   echo "Measure options: ${MEASURE_ARGS[*]:-(defaults)}; default method: $default"
   echo
   echo "| method | group | n | bias | 95% limits of agreement | same, repeated measures | MAE | within 5° |"

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Camera-pose accuracy of finished `measure` workspaces against their synthetic truth: per
-# subject, the views COLMAP registered (first mapping, and after the retry when it ran) and the
+# subject, the views COLMAP registered (first mapping, and after the looser mappings that ran) and the
 # camera centre (mm) and rotation (degrees) errors after the best similarity
 # (`handsplatter inspect --truth`, sfm/pose_error.h).
 #
@@ -11,7 +11,7 @@ set -euo pipefail
 HS=${HS:-build/handsplatter}
 [[ $# -eq 2 ]] || { echo "usage: bench/pose_accuracy.sh COHORT MEASURE" >&2; exit 2; }
 cohort=$1 measure=$2
-echo "subject,views,first_registered,registered,retried,median_centre_mm,max_centre_mm,median_rotation_deg,max_rotation_deg"
+echo "subject,views,first_registered,registered,retries,median_centre_mm,max_centre_mm,median_rotation_deg,max_rotation_deg"
 for ws in "$measure"/*/; do
   name=$(basename "$ws")
   [[ -f $ws/poses/.stage.json && -d $cohort/$name/truth ]] || continue
@@ -22,8 +22,9 @@ r = json.loads(sys.argv[3])["pose_error"]
 stage = json.load(open(sys.argv[2]))["summary"]
 views = len(r["views"]) + len(r["missing"])
 first = stage.get("colmap_first_registered", len(r["views"]))
-retried = "yes" if stage.get("colmap_retried") else "no"
-print(f"{sys.argv[1]},{views},{first},{len(r['views'])},{retried},{r['median_centre_error']:.2f},"
+# Workspaces from before the second looser mapping recorded a flag instead of a count.
+retries = stage.get("colmap_retries", 1 if stage.get("colmap_retried") else 0)
+print(f"{sys.argv[1]},{views},{first},{len(r['views'])},{retries},{r['median_centre_error']:.2f},"
       f"{r['max_centre_error']:.2f},{r['median_rotation_deg']:.3f},{r['max_rotation_deg']:.3f}")
 PY
 done

@@ -165,7 +165,7 @@ void stage_poses(RunState& s, const std::string& key, const MeasureOptions& o) {
       log_info("poses: running COLMAP on " + std::to_string(s.photos.names.size()) + " images");
       SfmResult sfm_result = run_colmap(images_dir, s.photos.names, dir / "colmap", o.colmap);
       sfm = {{"colmap_first_registered", sfm_result.first_registered},
-             {"colmap_retried", sfm_result.retried}};
+             {"colmap_retries", sfm_result.retries}};
       model = std::move(sfm_result.model);
       source = "colmap";
     }

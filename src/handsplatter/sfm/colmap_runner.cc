@@ -17,9 +17,11 @@ void ColmapOptions::check() const {
     throw UsageError("the registered fraction that triggers a retry must be within 0-1", "colmap options");
   }
   if (!(step_timeout_s > 0)) throw UsageError("the COLMAP step time limit must be positive", "colmap options");
-  if (retry_min_inliers < 4) throw UsageError("a pose needs at least 4 inliers", "colmap options");
-  if (!(retry_min_inlier_ratio > 0 && retry_min_inlier_ratio < 1)) {
-    throw UsageError("the retry's inlier ratio must be within 0-1", "colmap options");
+  for (const ColmapRetry& retry : retries) {
+    if (retry.min_inliers < 4) throw UsageError("a pose needs at least 4 inliers", "colmap options");
+    if (!(retry.min_inlier_ratio > 0 && retry.min_inlier_ratio < 1)) {
+      throw UsageError("a retry's inlier ratio must be within 0-1", "colmap options");
+    }
   }
 }
 
@@ -82,12 +84,12 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   const auto features = workspace / "features.db";
   const auto retry_database = workspace / "database_retry.db";
   const auto sparse = workspace / "sparse";
-  const auto retry_sparse = workspace / "sparse_retry";
   const auto list = workspace / "image_list.txt";
   // A re-run starts over: COLMAP would otherwise add to the old database and models.
   for (const auto& old : {database, features, retry_database}) fs::remove(old);
-  fs::remove_all(sparse);
-  fs::remove_all(retry_sparse);
+  for (const auto& entry : fs::directory_iterator(workspace)) {
+    if (entry.path().filename().string().starts_with("sparse")) fs::remove_all(entry.path());
+  }
   {
     std::ofstream out(list);
     for (const auto& name : image_names) out << name << "\n";
@@ -106,33 +108,34 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
       options.matcher == ColmapMatcher::kExhaustive ||
       (options.matcher == ColmapMatcher::kAuto &&
        static_cast<int>(image_names.size()) <= options.exhaustive_up_to);
-  // Matching and mapping once; `retry` adds guided matching and looser registration.
-  auto match_and_map = [&](const fs::path& db, const fs::path& models, bool retry) {
-    std::vector<std::string> match = {"--database_path", db.string(), "--SiftMatching.use_gpu", "0",
-                                      "--SiftMatching.num_threads", threads};
-    if (retry) match.insert(match.end(), {"--SiftMatching.guided_matching", "1"});
+  auto match = [&](const fs::path& db, bool guided) {
+    std::vector<std::string> args = {"--database_path", db.string(), "--SiftMatching.use_gpu", "0",
+                                     "--SiftMatching.num_threads", threads};
+    if (guided) args.insert(args.end(), {"--SiftMatching.guided_matching", "1"});
     if (exhaustive) {
-      colmap.step("exhaustive_matcher", match);
+      colmap.step("exhaustive_matcher", args);
     } else {
-      match.insert(match.end(), {"--SequentialMatching.overlap", "10"});
-      colmap.step("sequential_matcher", match);
+      args.insert(args.end(), {"--SequentialMatching.overlap", "10"});
+      colmap.step("sequential_matcher", args);
     }
+  };
+  auto map = [&](const fs::path& db, const fs::path& models, const ColmapRetry* looser) {
     fs::create_directories(models);
-    std::vector<std::string> map = {"--database_path", db.string(), "--image_path",
-                                    image_folder.string(), "--output_path", models.string(),
-                                    "--Mapper.num_threads", threads};
-    if (retry) {
-      map.insert(map.end(), {"--Mapper.abs_pose_min_num_inliers",
-                             std::to_string(options.retry_min_inliers),
-                             "--Mapper.abs_pose_min_inlier_ratio",
-                             std::to_string(options.retry_min_inlier_ratio)});
+    std::vector<std::string> args = {"--database_path", db.string(), "--image_path",
+                                     image_folder.string(), "--output_path", models.string(),
+                                     "--Mapper.num_threads", threads};
+    if (looser) {
+      args.insert(args.end(), {"--Mapper.abs_pose_min_num_inliers", std::to_string(looser->min_inliers),
+                               "--Mapper.abs_pose_min_inlier_ratio",
+                               std::to_string(looser->min_inlier_ratio)});
     }
-    colmap.step("mapper", map);
+    colmap.step("mapper", args);
   };
   // The matchers skip pairs a database already holds, so the retry starts from a copy taken
   // before matching.
   fs::copy_file(database, features, fs::copy_options::overwrite_existing);
-  match_and_map(database, sparse, false);
+  match(database, false);
+  map(database, sparse, nullptr);
 
   SfmResult result;
   result.total = static_cast<int>(image_names.size());
@@ -149,14 +152,20 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   };
   keep_largest(sparse);
   result.first_registered = result.registered;
-  if (result.registered < options.retry_below * result.total) {
+  for (std::size_t k = 0; k < options.retries.size(); ++k) {
+    if (result.registered >= options.retry_below * result.total) break;
     log_warning("COLMAP registered " + std::to_string(result.registered) + " of " +
-                std::to_string(result.total) +
-                " images; matching again with guided matching and looser registration");
-    fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
-    match_and_map(retry_database, retry_sparse, true);
-    result.retried = true;
-    keep_largest(retry_sparse);
+                std::to_string(result.total) + " images; mapping again with looser registration (" +
+                std::to_string(options.retries[k].min_inliers) + " inliers)" +
+                (k == 0 ? " after guided matching" : ""));
+    if (k == 0) {
+      fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
+      match(retry_database, true);
+    }
+    const fs::path models = workspace / ("sparse_retry" + std::to_string(k + 1));
+    map(retry_database, models, &options.retries[k]);
+    result.retries = static_cast<int>(k + 1);
+    keep_largest(models);
   }
   fs::remove(features);
   if (result.registered == 0) {

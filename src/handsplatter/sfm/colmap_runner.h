@@ -3,13 +3,15 @@
 //   feature_extractor (one shared camera, images capped at max_image_size)
 //   -> exhaustive_matcher (small sets) or sequential_matcher (long ones)
 //   -> mapper -> the model with the most registered images
-//   -> when that registers fewer than `retry_below` of the images: the same features matched
-//      again with guided matching (more inliers on wide baselines) and mapped with looser
-//      absolute-pose thresholds; the larger of the two models is kept
+//   -> while the largest model registers fewer than `retry_below` of the images: the same
+//      features matched again with guided matching (more inliers on wide baselines, once) and
+//      mapped with looser absolute-pose thresholds, each of `retries` in turn; the largest of
+//      all the models is kept
 //
-// The retry costs a second matching and mapping, so it runs only on captures that need it: at
-// the ends of a hand-held arc the views are grazing and far apart, and COLMAP's default
-// thresholds (30 inliers, 25%) drop them although 15-20 correct inliers exist.
+// A retry costs a matching and a mapping, so it runs only on captures that need it: at the ends
+// of a hand-held arc the views are grazing and far apart, and COLMAP's default thresholds (30
+// inliers, 25%) drop them although 10-20 correct inliers exist (BENCHMARKS.md, accuracy: the
+// registered views' poses stay within a few mm and about a degree of the truth).
 //
 // Undistortion to PINHOLE happens in HandSplatter (core/camera.h undistort_image), the same way
 // for COLMAP's poses and for poses a user brings: COLMAP's image_undistorter would also crop.
@@ -29,6 +31,14 @@ namespace hs {
 
 enum class ColmapMatcher { kAuto, kExhaustive, kSequential };
 
+// One looser mapping: Mapper.abs_pose_min_num_inliers and abs_pose_min_inlier_ratio (COLMAP's
+// defaults 30 and 0.25).
+struct ColmapRetry {
+  int min_inliers = 15;
+  double min_inlier_ratio = 0.15;
+};
+HS_DESCRIBE(ColmapRetry, min_inliers, min_inlier_ratio)
+
 struct ColmapOptions {
   std::string binary = "colmap";
   ColmapMatcher matcher = ColmapMatcher::kAuto;
@@ -42,19 +52,18 @@ struct ColmapOptions {
   // A step of a 15-30 photo capture takes minutes; one still running after an hour has hung
   // (the error says so and quotes its log) instead of holding the run forever.
   double step_timeout_s = 3600;
-  double retry_below = 0.9;           // registered fraction that triggers the retry; 0: never
-  int retry_min_inliers = 15;         // the retry's Mapper.abs_pose_min_num_inliers (default 30)
-  double retry_min_inlier_ratio = 0.15;  // and Mapper.abs_pose_min_inlier_ratio (default 0.25)
+  double retry_below = 0.9;           // registered fraction that triggers a retry; 0: never
+  std::vector<ColmapRetry> retries = {{15, 0.15}, {10, 0.10}};
   void check() const;
 };
-HS_DESCRIBE(ColmapOptions, binary, matcher, exhaustive_up_to, max_image_size, max_features, camera_model, threads, step_timeout_s, retry_below, retry_min_inliers, retry_min_inlier_ratio)
+HS_DESCRIBE(ColmapOptions, binary, matcher, exhaustive_up_to, max_image_size, max_features, camera_model, threads, step_timeout_s, retry_below, retries)
 
 struct SfmResult {
   ColmapModel model;                    // the largest model, in the original images' pixels
   std::filesystem::path model_folder;   // where it is (sparse/N)
   int registered = 0;
   int total = 0;
-  bool retried = false;       // the retry ran (its model is kept only when it is larger)
+  int retries = 0;            // looser mappings that ran (a model is kept only when larger)
   int first_registered = 0;   // what the first mapping registered
 };
 

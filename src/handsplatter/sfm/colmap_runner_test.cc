@@ -75,17 +75,19 @@ TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
   names.push_back("blank.png");
   write_image(dir / "images" / names.back(), cv::Mat(first.size(), CV_8UC3, cv::Scalar(90, 90, 90)));
   const SfmResult result = run_colmap(dir / "images", names, dir / "ws", ColmapOptions{});
-  EXPECT_TRUE(result.retried);
+  EXPECT_EQ(result.retries, 2) << "the blank image never registers, so both looser mappings run";
   EXPECT_GE(result.registered, result.first_registered);
   EXPECT_EQ(result.registered, 8);
   for (const auto& [id, image] : result.model.images) EXPECT_NE(image.name, "blank.png");
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "features.db"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "database_retry.db"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "sparse_retry2"));
 
   ColmapOptions never;
   never.retry_below = 0;
-  EXPECT_FALSE(run_colmap(dir / "images", names, dir / "ws", never).retried);
+  EXPECT_EQ(run_colmap(dir / "images", names, dir / "ws", never).retries, 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "database_retry.db"));  // a re-run starts over
+  EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "sparse_retry1"));
 }
 
 // A COLMAP that crashes or hangs, stood in for by a script in the binary's place.
