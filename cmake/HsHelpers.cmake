@@ -2,7 +2,7 @@
 #
 #   hs_library(core SOURCES a.cc b.cc DEPS Eigen3::Eigen)      -> target hs_core, alias hs::core
 #   hs_test(core SOURCES a_test.cc DEPS hs::core)               -> ctest name core/<first test file stem>
-#   hs_fuzzer(ply_reader SOURCES ply_fuzz.cc DEPS hs::io)       -> only in a clang HS_FUZZ_BUILD tree
+#   hs_fuzzer(ply SOURCES ply_fuzz.cc DEPS hs::io SEEDS dir)   -> only in a clang HS_FUZZ_BUILD tree
 function(hs_library name)
   cmake_parse_arguments(ARG "" "" "SOURCES;DEPS" ${ARGN})
   add_library(hs_${name} STATIC ${ARG_SOURCES})
@@ -40,16 +40,20 @@ function(hs_fuzzer name)
   if(NOT HS_FUZZ_BUILD)
     return()
   endif()
-  cmake_parse_arguments(ARG "" "CORPUS" "SOURCES;DEPS" ${ARGN})
+  cmake_parse_arguments(ARG "" "SEEDS" "SOURCES;DEPS" ${ARGN})
   get_filename_component(module ${CMAKE_CURRENT_SOURCE_DIR} NAME)
   set(target fuzz_${module}_${name})
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_DEPS})
   target_link_options(${target} PRIVATE -fsanitize=fuzzer)
   add_dependencies(hs_fuzzers ${target})
+  # libFuzzer adds what it finds to its first corpus folder: a scratch one in the build tree,
+  # the committed seeds second.
   set(corpus_args)
-  if(ARG_CORPUS)
-    set(corpus_args ${ARG_CORPUS})
+  if(ARG_SEEDS)
+    set(scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_${name})
+    file(MAKE_DIRECTORY ${scratch})
+    set(corpus_args ${scratch} ${ARG_SEEDS})
   endif()
   add_test(NAME ${module}/fuzz_${name}
     COMMAND ${target} -max_total_time=15 -rss_limit_mb=2048 -seed=1 ${corpus_args})

@@ -8,9 +8,5 @@ hs_test(rigid3 SOURCES rigid3_test.cc DEPS hs::core)
 hs_test(camera SOURCES camera_test.cc DEPS hs::core)
 hs_test(image SOURCES image_test.cc DEPS hs::core)
 hs_test(util SOURCES parallel_test.cc file_util_test.cc subprocess_test.cc DEPS hs::core)
-if(HS_FUZZ_BUILD)
-  set(jpeg_scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_jpeg)
-  file(MAKE_DIRECTORY ${jpeg_scratch})
-  hs_fuzzer(jpeg_complete SOURCES jpeg_complete_fuzz.cc DEPS hs::core
-    CORPUS "${jpeg_scratch};${CMAKE_CURRENT_SOURCE_DIR}/testdata/fuzz/jpeg")
-endif()
+hs_fuzzer(jpeg_complete SOURCES jpeg_complete_fuzz.cc DEPS hs::core
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/testdata/fuzz/jpeg)

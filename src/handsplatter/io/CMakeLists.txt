@@ -11,13 +11,8 @@ hs_test(mesh_ply SOURCES mesh_ply_test.cc DEPS hs::io)
 hs_test(point_ply SOURCES point_ply_test.cc DEPS hs::io)
 hs_test(transforms_json SOURCES transforms_json_test.cc DEPS hs::io)
 
-# One libFuzzer target per parser. libFuzzer adds what it finds to its first corpus folder, so
-# that one is in the build tree and the committed seeds (testdata/fuzz/<name>) come second.
-if(HS_FUZZ_BUILD)
-  foreach(fuzzer colmap_binary colmap_text ply transforms_json)
-    set(scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_${fuzzer})
-    file(MAKE_DIRECTORY ${scratch})
-    hs_fuzzer(${fuzzer} SOURCES fuzz/${fuzzer}_fuzz.cc DEPS hs::io
-      CORPUS "${scratch};${CMAKE_CURRENT_SOURCE_DIR}/testdata/fuzz/${fuzzer}")
-  endforeach()
-endif()
+# One libFuzzer target per parser, seeded from testdata/fuzz/<name>.
+foreach(fuzzer colmap_binary colmap_text ply transforms_json)
+  hs_fuzzer(${fuzzer} SOURCES fuzz/${fuzzer}_fuzz.cc DEPS hs::io
+    SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/testdata/fuzz/${fuzzer})
+endforeach()

@@ -15,11 +15,6 @@ hs_library(nn_testing
 hs_test(ops SOURCES ops_test.cc DEPS hs::nn_testing)
 hs_test(models SOURCES model_test.cc DEPS hs::nn_testing nlohmann_json::nlohmann_json)
 hs_test(reader SOURCES reader_test.cc DEPS hs::nn_testing)
-# libFuzzer adds what it finds to its first corpus folder: a scratch one in the build tree, so
-# the committed seeds (fuzz_corpus/, checked by reader_test) come second and stay as they are.
-if(HS_FUZZ_BUILD)
-  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_model)
-  file(MAKE_DIRECTORY ${scratch})
-  hs_fuzzer(model SOURCES model_fuzz.cc DEPS hs::nn CORPUS "${scratch};${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus")
-endif()
+# The seeds (fuzz_corpus/) are also checked by reader_test.
+hs_fuzzer(model SOURCES model_fuzz.cc DEPS hs::nn SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus)
 hs_test(worker_pool SOURCES worker_pool_test.cc DEPS hs::nn)

@@ -14,11 +14,6 @@ hs_test(tables
   SOURCES csv_test.cc angle_table_test.cc agreement_test.cc agreement_output_test.cc
           bland_altman_plot_test.cc
   DEPS hs::stats)
-# libFuzzer adds what it finds to its first corpus folder: a scratch one in the build tree, so the
-# committed seeds (testdata/fuzz_angle_table, read by angle_table_test) come second.
-if(HS_FUZZ_BUILD)
-  set(scratch ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus_angle_table)
-  file(MAKE_DIRECTORY ${scratch})
-  hs_fuzzer(angle_table SOURCES angle_table_fuzz.cc DEPS hs::stats
-    CORPUS "${scratch};${CMAKE_CURRENT_SOURCE_DIR}/testdata/fuzz_angle_table")
-endif()
+# The seeds (testdata/fuzz_angle_table) are also read by angle_table_test.
+hs_fuzzer(angle_table SOURCES angle_table_fuzz.cc DEPS hs::stats
+  SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/testdata/fuzz_angle_table)
