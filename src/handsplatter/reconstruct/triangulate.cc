@@ -8,6 +8,7 @@
 #include <limits>
 
 #include "handsplatter/core/error.h"
+#include "handsplatter/core/numeric.h"
 
 namespace hs {
 
@@ -32,14 +33,6 @@ double reprojection_error_px(const PosedCamera& view, const Eigen::Vector3d& poi
 }
 
 namespace {
-
-double median(std::vector<double> values) {
-  const std::size_t mid = values.size() / 2;
-  std::nth_element(values.begin(), values.begin() + mid, values.end());
-  if (values.size() % 2 == 1) return values[mid];
-  const double upper = values[mid];
-  return 0.5 * (upper + *std::max_element(values.begin(), values.begin() + mid));
-}
 
 void fill_reprojection(const std::vector<PosedCamera>& views,
                        const std::vector<LandmarkObservation>& observations,

@@ -6,9 +6,11 @@
 #include <cmath>
 #include <filesystem>
 #include <map>
+#include <set>
 #include <numbers>
 
 #include "handsplatter/core/error.h"
+#include "handsplatter/core/numeric.h"
 
 namespace hs {
 
@@ -16,24 +18,18 @@ namespace {
 
 std::string stem(const std::string& name) { return std::filesystem::path(name).replace_extension().string(); }
 
-double median(std::vector<double> v) {
-  std::sort(v.begin(), v.end());
-  const std::size_t n = v.size();
-  return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
-}
-
 }  // namespace
 
 PoseErrorReport compare_poses(const ColmapModel& found, const ColmapModel& truth) {
   std::map<std::string, const ColmapImage*> truth_by_stem;
   for (const auto& [id, image] : truth.images) truth_by_stem[stem(image.name)] = &image;
   std::vector<std::pair<const ColmapImage*, const ColmapImage*>> pairs;
-  std::map<std::string, bool> seen;
+  std::set<std::string> seen;
   for (const auto& [id, image] : found.images) {
     const auto it = truth_by_stem.find(stem(image.name));
     if (it == truth_by_stem.end()) continue;
     pairs.emplace_back(&image, it->second);
-    seen[it->first] = true;
+    seen.insert(it->first);
   }
   if (pairs.size() < 3) {
     throw Error("only " + std::to_string(pairs.size()) +
