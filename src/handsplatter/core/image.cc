@@ -121,13 +121,25 @@ void write_image(const std::filesystem::path& path, const cv::Mat& image) {
   });
 }
 
-bool has_image_extension(const std::filesystem::path& path) {
+namespace {
+std::string lowercase_extension(const std::filesystem::path& path) {
   std::string ext = path.extension().string();
   std::transform(ext.begin(), ext.end(), ext.begin(),
                  [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return ext;
+}
+}  // namespace
+
+bool has_image_extension(const std::filesystem::path& path) {
   constexpr std::array<std::string_view, 7> kExtensions = {".jpg", ".jpeg", ".png", ".tif",
                                                            ".tiff", ".bmp", ".webp"};
-  return std::find(kExtensions.begin(), kExtensions.end(), ext) != kExtensions.end();
+  return std::find(kExtensions.begin(), kExtensions.end(), lowercase_extension(path)) !=
+         kExtensions.end();
+}
+
+bool has_heif_extension(const std::filesystem::path& path) {
+  const std::string ext = lowercase_extension(path);
+  return ext == ".heic" || ext == ".heif" || ext == ".hif";
 }
 
 std::vector<std::filesystem::path> list_images(const std::filesystem::path& folder) {

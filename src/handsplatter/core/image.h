@@ -30,6 +30,9 @@ void write_image(const std::filesystem::path& path, const cv::Mat& image);
 // Whether the extension is one HandSplatter reads as a photo (.jpg .jpeg .png .tif .tiff .bmp
 // .webp, any case).
 bool has_image_extension(const std::filesystem::path& path);
+// Whether it is a HEIC/HEIF photo (.heic .heif .hif, any case): an iPhone's default, which
+// OpenCV from Debian cannot decode, so callers can say what to do instead.
+bool has_heif_extension(const std::filesystem::path& path);
 // The photos of a folder, sorted by file name, non-images left out.
 std::vector<std::filesystem::path> list_images(const std::filesystem::path& folder);
 

@@ -29,16 +29,9 @@ std::vector<std::filesystem::path> candidate_photos(const std::filesystem::path&
 
 namespace {
 
-// iPhones store HEIC by default; OpenCV from Debian cannot decode it.
 constexpr const char* kHeifAdvice =
     "HEIC/HEIF photos cannot be read: export them as JPEG (on an iPhone, Settings > Camera > "
     "Formats > Most Compatible takes JPEG from then on)";
-
-bool is_heif(const std::filesystem::path& file) {
-  std::string ext = file.extension().string();
-  for (char& c : ext) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  return ext == ".heic" || ext == ".heif" || ext == ".hif";
-}
 
 }  // namespace
 
@@ -52,10 +45,11 @@ IngestedPhotos ingest_photos(const std::filesystem::path& folder,
   for (const auto& file : candidate_photos(folder)) {
     if (file.filename().string().front() == '.') continue;  // .DS_Store and friends
     if (!has_image_extension(file)) {
-      const std::string why = is_heif(file) ? kHeifAdvice : "not an image file";
+      const bool is_heif = has_heif_extension(file);
+      const std::string why = is_heif ? kHeifAdvice : "not an image file";
       result.skipped.push_back(file.string() + ": " + why);
       log_warning("skipping " + file.string() + ": " + why);
-      if (is_heif(file)) ++heif;
+      heif += is_heif;
       continue;
     }
     cv::Mat rgb;
