@@ -9,9 +9,9 @@
 #include <chrono>
 #include <csignal>
 #include <cstdlib>
-#include <thread>
 #include <deque>
 #include <fstream>
+#include <thread>
 
 extern char** environ;
 
@@ -41,13 +41,15 @@ std::optional<std::filesystem::path> find_executable(const std::string& name) {
 
 namespace {
 
-// waitpid with a deadline: false when it passed (the child still runs).
-bool wait_until(pid_t pid, int& status, std::chrono::steady_clock::time_point deadline) {
+enum class Wait { kExited, kLost, kStillRunning };
+
+// waitpid with a deadline. kLost: it is not our child any more, so there is no status to read.
+Wait wait_until(pid_t pid, int& status, std::chrono::steady_clock::time_point deadline) {
   for (;;) {
     const pid_t done = waitpid(pid, &status, WNOHANG);
-    if (done == pid) return true;
-    if (done < 0 && errno != EINTR) return true;  // not our child any more: nothing to wait for
-    if (std::chrono::steady_clock::now() >= deadline) return false;
+    if (done == pid) return Wait::kExited;
+    if (done < 0 && errno != EINTR) return Wait::kLost;
+    if (std::chrono::steady_clock::now() >= deadline) return Wait::kStillRunning;
     std::this_thread::sleep_for(std::chrono::milliseconds(20));
   }
 }
@@ -96,14 +98,17 @@ ProcessResult run_process(const std::vector<std::string>& argv, const std::files
   if (timeout_s) {
     using namespace std::chrono;
     const auto deadline = steady_clock::now() + duration_cast<steady_clock::duration>(duration<double>(*timeout_s));
-    if (!wait_until(pid, status, deadline)) {
+    Wait wait = wait_until(pid, status, deadline);
+    if (wait == Wait::kStillRunning) {
       result.timed_out = true;
       kill(pid, SIGTERM);
-      if (!wait_until(pid, status, steady_clock::now() + seconds(5))) {
-        kill(pid, SIGKILL);
-        waitpid(pid, &status, 0);
+      wait = wait_until(pid, status, steady_clock::now() + seconds(5));
+      if (wait == Wait::kStillRunning) {
+        kill(pid, SIGKILL);  // cannot be ignored: the wait ends
+        wait = wait_until(pid, status, steady_clock::time_point::max());
       }
     }
+    if (wait == Wait::kLost) return result;  // exit_code stays -1, as below
   } else {
     while (waitpid(pid, &status, 0) < 0) {
       if (errno != EINTR) return result;
