@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <fstream>
 #include <map>
+#include <stdexcept>
 
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/file_util.h"
@@ -82,12 +83,12 @@ std::vector<StageParameters> stage_parameters(const MeasureOptions& o) {
             {"definition", o.definition}}}};
 }
 
-std::vector<std::string> stage_keys(const MeasureOptions& options, const std::string& photos_digest) {
-  std::vector<std::string> keys;
+std::vector<StageKey> stage_keys(const MeasureOptions& options, const std::string& photos_digest) {
+  std::vector<StageKey> keys;
   std::string upstream = photos_digest;
   for (const auto& stage : stage_parameters(options)) {
     upstream = stage_key(stage.stage, stage.parameters, {upstream});
-    keys.push_back(upstream);
+    keys.push_back({stage.stage, upstream});
   }
   return keys;
 }
@@ -111,14 +112,23 @@ struct RunState {
   json timings = json::object();
   json reused = json::object();  // stage -> whether this run found it current and skipped it
   json stages = json::object();
+  std::vector<StageKey> keys;          // stage_keys of this run's options and photos
   explicit RunState(const std::filesystem::path& out) : workspace(out) {}
+
+  const std::string& key(const std::string& stage) const {
+    for (const auto& k : keys) {
+      if (k.stage == stage) return k.key;
+    }
+    throw std::logic_error("no key for stage " + stage);
+  }
 };
 
-// What every stage shares: reused when its folder holds `key`; else `build(dir)` fills a fresh
-// partial folder and returns the summary committed with it. Either way the reuse and the
-// summary are recorded for result.json. Returns whether the stage was reused.
+// What every stage shares: reused when its folder holds the stage's key; else `build(dir)`
+// fills a fresh partial folder and returns the summary committed with it. Either way the reuse
+// and the summary are recorded for result.json. Returns whether the stage was reused.
 template <typename Build>
-bool run_stage(RunState& s, const std::string& name, const std::string& key, Build&& build) {
+bool run_stage(RunState& s, const std::string& name, Build&& build) {
+  const std::string& key = s.key(name);
   const bool reused = s.workspace.is_current(name, key);
   s.reused[name] = reused;
   if (!reused) {
@@ -130,9 +140,8 @@ bool run_stage(RunState& s, const std::string& name, const std::string& key, Bui
 }
 
 // ---- images -------------------------------------------------------------------------------
-void stage_images(RunState& s, const std::string& key, const std::filesystem::path& photos,
-                  const MeasureOptions& o) {
-  const bool reused = run_stage(s, "images", key, [&](const std::filesystem::path& dir) -> json {
+void stage_images(RunState& s, const std::filesystem::path& photos, const MeasureOptions& o) {
+  const bool reused = run_stage(s, "images", [&](const std::filesystem::path& dir) -> json {
     s.photos = ingest_photos(photos, dir, o.max_size);
     return {{"names", s.photos.names}, {"width", s.photos.width}, {"height", s.photos.height},
             {"skipped", s.photos.skipped}};
@@ -149,9 +158,9 @@ void stage_images(RunState& s, const std::string& key, const std::filesystem::pa
 }
 
 // ---- poses --------------------------------------------------------------------------------
-void stage_poses(RunState& s, const std::string& key, const MeasureOptions& o) {
+void stage_poses(RunState& s, const MeasureOptions& o) {
   const auto images_dir = s.workspace.stage_dir("images");
-  run_stage(s, "poses", key, [&](const std::filesystem::path& dir) {
+  run_stage(s, "poses", [&](const std::filesystem::path& dir) {
     ColmapModel model;
     std::string source;
     json sfm = json::object();
@@ -219,9 +228,9 @@ int recover_by_projection(RunState& s, ViewLandmarkFinder& finder, const Measure
   return recovered;
 }
 
-void stage_landmarks(RunState& s, const std::string& key, const MeasureOptions& o) {
+void stage_landmarks(RunState& s, const MeasureOptions& o) {
   const std::size_t n = s.joint.registered.names.size();
-  const bool reused = run_stage(s, "landmarks", key, [&](const std::filesystem::path& dir) -> json {
+  const bool reused = run_stage(s, "landmarks", [&](const std::filesystem::path& dir) -> json {
     ViewLandmarkFinder finder(o.landmarker);
     s.joint.landmarks.assign(n, {});
     Progress progress("landmarks", n);
@@ -272,9 +281,9 @@ void stage_landmarks(RunState& s, const std::string& key, const MeasureOptions& 
 }
 
 // ---- masks --------------------------------------------------------------------------------
-void stage_masks(RunState& s, const std::string& key, const MeasureOptions& o) {
+void stage_masks(RunState& s, const MeasureOptions& o) {
   const std::size_t n = s.joint.registered.names.size();
-  run_stage(s, "masks", key, [&](const std::filesystem::path& dir) -> json {
+  run_stage(s, "masks", [&](const std::filesystem::path& dir) -> json {
     Progress progress("masks", n);
     int made = 0;
     for (std::size_t v = 0; v < n; ++v) {
@@ -313,8 +322,8 @@ void stage_masks(RunState& s, const std::string& key, const MeasureOptions& o) {
 }
 
 // ---- splats ------------------------------------------------------------------------------
-void stage_splats(RunState& s, const std::string& key, const MeasureOptions& o) {
-  const bool reused = run_stage(s, "splats", key, [&](const std::filesystem::path& dir) -> json {
+void stage_splats(RunState& s, const MeasureOptions& o) {
+  const bool reused = run_stage(s, "splats", [&](const std::filesystem::path& dir) -> json {
     if (o.splat_ply) {
       s.splats = read_splat_ply(*o.splat_ply);
     } else {
@@ -357,8 +366,8 @@ void stage_splats(RunState& s, const std::string& key, const MeasureOptions& o) 
 }
 
 // ---- cloud --------------------------------------------------------------------------------
-void stage_cloud(RunState& s, const std::string& key, const MeasureOptions& o) {
-  run_stage(s, "cloud", key, [&](const std::filesystem::path& dir) -> json {
+void stage_cloud(RunState& s, const MeasureOptions& o) {
+  run_stage(s, "cloud", [&](const std::filesystem::path& dir) -> json {
     std::vector<Eigen::Vector3f> means(s.splats.size());
     std::vector<float> opacity(s.splats.size());
     for (std::size_t i = 0; i < s.splats.size(); ++i) {
@@ -445,8 +454,7 @@ json row_json(const MeasuredAngle& r) {
           {"qc", r.qc}};
 }
 
-json stage_results(RunState& s, const std::string& key, const MeasureOptions& o,
-                   const std::filesystem::path& photos) {
+json stage_results(RunState& s, const MeasureOptions& o, const std::filesystem::path& photos) {
   const HandFrame frame = hand_frame(s.joint.hand_points);
   const DensityField field(s.joint.hand_points, frame);
   const Handedness handedness = decide_handedness(s, o);
@@ -503,7 +511,7 @@ json stage_results(RunState& s, const std::string& key, const MeasureOptions& o,
           {"hand_frame", {{"centroid", {frame.centroid.x(), frame.centroid.y(), frame.centroid.z()}},
                           {"axis", {frame.axis.x(), frame.axis.y(), frame.axis.z()}},
                           {"length", frame.length}}},
-          {"results_key", key}};
+          {"results_key", s.key("results")}};
 }
 
 }  // namespace
@@ -523,20 +531,20 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   for (const auto& p : candidate_photos(photos_abs)) {
     if (has_image_extension(p)) candidates.push_back(p);
   }
-  const std::vector<std::string> keys = stage_keys(options, files_digest(candidates));
+  s.keys = stage_keys(options, files_digest(candidates));
   auto timed = [&](const char* name, auto&& stage) {
     const auto start = Clock::now();
     stage();
     s.timings[name] = seconds_since(start);
   };
-  timed("images", [&] { stage_images(s, keys[0], photos_abs, options); });
-  timed("poses", [&] { stage_poses(s, keys[1], options); });
-  timed("landmarks", [&] { stage_landmarks(s, keys[2], options); });
-  timed("masks", [&] { stage_masks(s, keys[3], options); });
-  timed("splats", [&] { stage_splats(s, keys[4], options); });
-  timed("cloud", [&] { stage_cloud(s, keys[5], options); });
+  timed("images", [&] { stage_images(s, photos_abs, options); });
+  timed("poses", [&] { stage_poses(s, options); });
+  timed("landmarks", [&] { stage_landmarks(s, options); });
+  timed("masks", [&] { stage_masks(s, options); });
+  timed("splats", [&] { stage_splats(s, options); });
+  timed("cloud", [&] { stage_cloud(s, options); });
   const auto start = Clock::now();
-  json result = stage_results(s, keys[6], options, photos_abs);
+  json result = stage_results(s, options, photos_abs);
   s.timings["joints_and_angles"] = seconds_since(start);
   result["photos"] = photos_abs.string();
   result["skipped_photos"] = s.photos.skipped;

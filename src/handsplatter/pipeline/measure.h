@@ -80,7 +80,12 @@ std::vector<StageParameters> stage_parameters(const MeasureOptions& options);
 // before it; the first covers `photos_digest` (workspace.h files_digest of the photos). A
 // stage whose folder holds its key is reused, so an option reaches its stage and every later
 // one and none before.
-std::vector<std::string> stage_keys(const MeasureOptions& options, const std::string& photos_digest);
+struct StageKey {
+  std::string stage;
+  std::string key;
+  bool operator==(const StageKey&) const = default;
+};
+std::vector<StageKey> stage_keys(const MeasureOptions& options, const std::string& photos_digest);
 
 // Runs (or resumes) the whole measurement; returns result.json's content.
 nlohmann::json run_measure(const std::filesystem::path& photos, const std::filesystem::path& out,

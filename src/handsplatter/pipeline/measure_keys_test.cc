@@ -38,9 +38,9 @@ std::vector<json> perturbations(const json& leaf, const std::filesystem::path& s
   return {some_file.string(), 1};
 }
 
-std::vector<bool> changed(const std::vector<std::string>& a, const std::vector<std::string>& b) {
+std::vector<bool> changed(const std::vector<StageKey>& a, const std::vector<StageKey>& b) {
   std::vector<bool> out;
-  for (std::size_t i = 0; i < a.size(); ++i) out.push_back(a[i] != b[i]);
+  for (std::size_t i = 0; i < a.size(); ++i) out.push_back(a[i].key != b[i].key);
   return out;
 }
 
@@ -49,7 +49,7 @@ TEST(MeasureKeys, EveryOptionChangesItsStageAndEveryLaterOneOnly) {
   { std::ofstream(some_file) << "content"; }
   const MeasureOptions defaults;
   const json base = defaults;
-  const std::vector<std::string> base_keys = stage_keys(defaults, "photos");
+  const std::vector<StageKey> base_keys = stage_keys(defaults, "photos");
   ASSERT_EQ(base_keys.size(), stage_parameters(defaults).size());
   std::vector<json::json_pointer> paths;
   leaves(base, json::json_pointer(), paths);
@@ -91,8 +91,10 @@ TEST(MeasureKeys, AFileTheUserBringsCountsByItsContent) {
   const auto before = stage_keys(o, "photos");
   { std::ofstream(file) << "two"; }
   const auto after = stage_keys(o, "photos");
-  EXPECT_EQ(before[2], after[2]);  // landmarks
-  EXPECT_NE(before[3], after[3]);  // masks
+  ASSERT_EQ(before[2].stage, "landmarks");
+  ASSERT_EQ(before[3].stage, "masks");
+  EXPECT_EQ(before[2].key, after[2].key);
+  EXPECT_NE(before[3].key, after[3].key);
   std::filesystem::remove(file);
 }
 
