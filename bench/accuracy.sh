@@ -49,7 +49,9 @@ while [[ $# -gt 0 ]]; do
     *) usage ;;
   esac
 done
-MEASURE_ARGS=("$@")
+# --splats: the benchmark scores every method, the paper's and the cloud refinements too (the
+# default method's angles are the same with and without them: measure_test checks it).
+MEASURE_ARGS=(--splats "$@")
 [[ -x $HS ]] || { echo "accuracy.sh: $HS not found (build first: bash scripts/setup.sh)" >&2; exit 1; }
 
 # render DIR N REALISM ANATOMY: the cohort, unless it is already complete.

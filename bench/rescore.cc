@@ -79,11 +79,11 @@ int run(int argc, char** argv) {
   fits << "subject,method,fitted,sigma_px,observations,outliers,iterations,offsets,median_width_deg,median_error_px,outline_points,cloud_points\n";
   for (const auto& workspace : workspaces) {
     const hs::WorkspaceSubject s = hs::load_workspace_subject(workspace);
-    const hs::DensityField field(s.inputs.hand_points, hs::hand_frame(s.inputs.hand_points));
+    const auto field = hs::cloud_density(s.inputs);
     for (const Method& m : methods) {
       const auto start = std::chrono::steady_clock::now();
       const hs::HandEstimate estimate =
-          hs::estimate_from_inputs(s.inputs, m.triangulation, m.refinement, field, s.hand, options);
+          hs::estimate_from_inputs(s.inputs, m.triangulation, m.refinement, field.get(), s.hand, options);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       for (auto d : {hs::AngleDefinition::kAnatomical, hs::AngleDefinition::kPaper}) {

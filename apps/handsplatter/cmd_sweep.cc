@@ -45,7 +45,11 @@ Subject load_subject(const std::string& workspace) {
   s.name = std::move(w.name);
   s.hand = w.hand;
   s.inputs = std::move(w.inputs);
-  s.field = std::make_unique<DensityField>(s.inputs.hand_points, hand_frame(s.inputs.hand_points));
+  // Hill climbing moves toward the cloud, which `measure` makes only when asked to.
+  if (!s.inputs.has_cloud) {
+    throw UsageError("this workspace has no hand cloud: measure it again with --splats", workspace);
+  }
+  s.field = cloud_density(s.inputs);
   return s;
 }
 
@@ -59,7 +63,7 @@ std::vector<double> differences(const std::vector<Subject>& subjects,
   measured.has_hand = reference.has_hand;
   for (const Subject& s : subjects) {
     const HandEstimate hand =
-        estimate_from_inputs(s.inputs, triangulation, refinement, *s.field, s.hand, options);
+        estimate_from_inputs(s.inputs, triangulation, refinement, s.field.get(), s.hand, options);
     for (const MeasuredAngle& row : angle_rows(hand, definition, s.hand, s.name)) {
       stats::AngleRow r;
       r.key = {s.name, reference.has_hand ? std::string(handedness_name(s.hand)) : "",

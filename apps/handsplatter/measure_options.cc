@@ -19,8 +19,13 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
       ->group(poses)->check(CLI::ExistingDirectory);
   cmd.add_option("--transforms", a.transforms, "Use the poses of this nerfstudio transforms.json")
       ->group(poses)->check(CLI::ExistingFile);
-  cmd.add_option("--matcher", a.matcher, "COLMAP matching: auto (exhaustive up to 60 images), exhaustive, sequential")
+  cmd.add_option("--matcher", a.matcher,
+                 "COLMAP matching: auto (each photo with its neighbours in file order, every pair "
+                 "when too few register), sequential (neighbours only), exhaustive (every pair)")
       ->group(poses)->check(CLI::IsMember({"auto", "exhaustive", "sequential"}))->capture_default_str();
+  cmd.add_option("--sfm-neighbours", o.colmap.neighbours,
+                 "Photos on either side of each photo (file order, wrapping round) that COLMAP matches")
+      ->group(poses)->check(CLI::PositiveNumber)->capture_default_str();
   cmd.add_option("--sfm-max-size", o.colmap.max_image_size, "Long side of the images COLMAP's SIFT sees, px")
       ->group(poses)->capture_default_str();
   cmd.add_option("--sfm-features", o.colmap.max_features, "Most SIFT features per image COLMAP keeps")
@@ -52,6 +57,10 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
       ->group(seg)->capture_default_str();
 
   auto* splats = "Splats";
+  cmd.add_flag("--splats", o.splats,
+               "Train the Gaussian splats and carve the hand cloud even when the chosen method does "
+               "not read them (for angles_all.csv's cloud methods and hand_points.ply)")
+      ->group(splats);
   cmd.add_option("--splat", a.splat, "Use this 3DGS .ply (trained elsewhere, on these poses)")
       ->group(splats)->check(CLI::ExistingFile);
   cmd.add_option("--iterations", o.train.iterations, "Training iterations")

@@ -88,6 +88,13 @@ double mask_agreement(const Eigen::Vector3d& point, const std::vector<int>& view
 
 }  // namespace
 
+bool method_needs_cloud(Triangulation triangulation, Refinement refinement,
+                        const JointEstimationOptions& options) {
+  return triangulation == Triangulation::kPaper || refinement == Refinement::kHillClimb ||
+         refinement == Refinement::kFingerFit ||
+         (refinement == Refinement::kHandFit && options.handfit.use_cloud);
+}
+
 HandEstimate estimate_hand(Triangulation triangulation, Refinement refinement,
                            const std::vector<PosedCamera>& views,
                            const std::array<std::vector<LandmarkObservation>, 21>& observations,

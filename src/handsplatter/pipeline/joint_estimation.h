@@ -62,6 +62,12 @@ struct JointEstimationOptions {
 };
 HS_DESCRIBE(JointEstimationOptions, paper, robust, hill_climb, finger_fit, handfit, qc)
 
+// Whether a method reads the carved hand cloud: the paper's triangulation (its rays meet the
+// cloud), hill climbing and the finger fit (they move toward it), the hand fit with its cloud
+// term. The others need only the views, their landmarks and masks.
+bool method_needs_cloud(Triangulation triangulation, Refinement refinement,
+                        const JointEstimationOptions& options);
+
 struct PointEstimate {
   TriangulatedPoint triangulated;
   Eigen::Vector3d position = Eigen::Vector3d::Zero();  // after refinement (= triangulated if none)

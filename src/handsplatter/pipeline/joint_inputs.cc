@@ -49,7 +49,7 @@ std::vector<ViewLandmarks> load_view_landmarks(const std::filesystem::path& dir,
 }
 
 JointInputs load_joint_inputs(const std::filesystem::path& workspace) {
-  for (const char* stage : {"poses", "landmarks", "masks", "cloud"}) {
+  for (const char* stage : {"poses", "landmarks", "masks"}) {
     if (!std::filesystem::exists(workspace / stage / ".stage.json")) {
       throw Error(std::string("not a finished measure workspace (no ") + stage + " stage)",
                   workspace.string());
@@ -67,8 +67,11 @@ JointInputs load_joint_inputs(const std::filesystem::path& workspace) {
     const auto path = workspace / "masks" / inputs.registered.names[v];
     if (std::filesystem::exists(path)) inputs.masks[v] = read_mask(path);
   }
-  std::vector<std::array<std::uint8_t, 3>> colours;
-  read_point_ply(workspace / "cloud" / "hand_points.ply", inputs.hand_points, colours);
+  if (std::filesystem::exists(workspace / "cloud" / ".stage.json")) {
+    std::vector<std::array<std::uint8_t, 3>> colours;
+    read_point_ply(workspace / "cloud" / "hand_points.ply", inputs.hand_points, colours);
+    inputs.has_cloud = true;
+  }
   return inputs;
 }
 
@@ -91,12 +94,23 @@ WorkspaceSubject load_workspace_subject(const std::filesystem::path& workspace) 
   return s;
 }
 
+std::unique_ptr<DensityField> cloud_density(const JointInputs& inputs) {
+  if (!inputs.has_cloud) return nullptr;
+  return std::make_unique<DensityField>(inputs.hand_points, hand_frame(inputs.hand_points));
+}
+
 HandEstimate estimate_from_inputs(const JointInputs& inputs, Triangulation triangulation,
-                                  Refinement refinement, const DensityField& field,
+                                  Refinement refinement, const DensityField* field,
                                   Handedness hand, const JointEstimationOptions& options) {
+  if (!inputs.has_cloud && method_needs_cloud(triangulation, refinement, options)) {
+    throw Error(std::string("the method ") + std::string(triangulation_name(triangulation)) + "+" +
+                    std::string(refinement_name(refinement)) +
+                    " reads the hand cloud, and this measurement made none (train the splats)",
+                "joint estimation");
+  }
   return estimate_hand(triangulation, refinement, inputs.registered.views,
                        observations_by_landmark(view_observations(inputs)), inputs.masks,
-                       inputs.hand_points, &field, hand, options);
+                       inputs.hand_points, field, hand, options);
 }
 
 }  // namespace hs

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <filesystem>
+#include <memory>
 #include <string>
 #include <vector>
 
@@ -19,7 +20,8 @@ struct JointInputs {
   RegisteredViews registered;
   std::vector<ViewLandmarks> landmarks;    // one per registered view
   std::vector<cv::Mat> masks;              // one per registered view (empty: none)
-  std::vector<Eigen::Vector3f> hand_points;
+  bool has_cloud = false;                  // the workspace carved a hand cloud
+  std::vector<Eigen::Vector3f> hand_points;  // the cloud's points (empty without one)
   std::vector<int> image_width, image_height;  // of each registered view
 };
 
@@ -36,16 +38,20 @@ WorkspaceSubject load_workspace_subject(const std::filesystem::path& workspace);
 // The views' landmarks as triangulation input (views without a hand left out).
 std::vector<ViewObservation> view_observations(const JointInputs& inputs);
 
-// Stage folders of a workspace (poses/, landmarks/, masks/, cloud/); hs::Error naming the
-// workspace when one is missing.
+// Stage folders of a workspace (poses/, landmarks/, masks/ and cloud/ when it was made);
+// hs::Error naming the workspace when one of the first three is missing.
 JointInputs load_joint_inputs(const std::filesystem::path& workspace);
 // The landmarks stage's files: landmarks.jsonl (MediaPipe's schema) and sources.json.
 std::vector<ViewLandmarks> load_view_landmarks(const std::filesystem::path& dir,
                                                const std::vector<std::string>& names);
 
-// The hand points and angle rows of one method.
+// The cloud's density field for hill climbing (its frame is the hand's); null without a cloud.
+std::unique_ptr<DensityField> cloud_density(const JointInputs& inputs);
+
+// The hand points of one method. `field` is the cloud's density (may be null without a cloud);
+// hs::Error when the method needs the cloud and the inputs have none.
 HandEstimate estimate_from_inputs(const JointInputs& inputs, Triangulation triangulation,
-                                  Refinement refinement, const DensityField& field,
+                                  Refinement refinement, const DensityField* field,
                                   Handedness hand, const JointEstimationOptions& options);
 
 }  // namespace hs

@@ -43,6 +43,11 @@ void MeasureOptions::check() const {
   joints.handfit.check();
 }
 
+bool MeasureOptions::needs_cloud() const {
+  return splats || splat_ply || method_needs_cloud(triangulation, refinement, joints) ||
+         joints.handfit.use_cloud;
+}
+
 namespace {
 
 using nlohmann::json;
@@ -78,6 +83,8 @@ std::vector<StageParameters> stage_parameters(const MeasureOptions& o) {
           {"results",
            {{"subject", o.subject},
             {"hand", o.hand},
+            // Which methods angles_all.csv holds; the splat stage itself does not change with it.
+            {"splats", o.splats},
             {"joints", o.joints},
             {"triangulation", o.triangulation},
             {"refinement", o.refinement},
@@ -140,6 +147,16 @@ bool run_stage(RunState& s, const std::string& name, Build&& build) {
   return reused;
 }
 
+// A stage this run does not need: recorded as such, and an older folder of it that no longer
+// follows from this run's inputs removed, so the workspace never holds a stage that looks
+// current but is not (sweep and the re-scoring bench read the cloud when it is there).
+void skip_stage(RunState& s, const std::string& name, const std::string& why) {
+  if (!s.workspace.is_current(name, s.key(name))) {
+    std::filesystem::remove_all(s.workspace.stage_dir(name));
+  }
+  s.stages[name] = {{"skipped", why}};
+}
+
 // ---- images -------------------------------------------------------------------------------
 void stage_images(RunState& s, const std::filesystem::path& photos, const MeasureOptions& o) {
   const bool reused = run_stage(s, "images", [&](const std::filesystem::path& dir) -> json {
@@ -175,7 +192,9 @@ void stage_poses(RunState& s, const MeasureOptions& o) {
       log_info("poses: running COLMAP on " + std::to_string(s.photos.names.size()) + " images");
       SfmResult sfm_result = run_colmap(images_dir, s.photos.names, dir / "colmap", o.colmap);
       sfm = {{"colmap_first_registered", sfm_result.first_registered},
-             {"colmap_retries", sfm_result.retries}};
+             {"colmap_retries", sfm_result.retries},
+             {"colmap_matched_pairs", sfm_result.matched_pairs},
+             {"colmap_all_pairs", sfm_result.widened}};
       model = std::move(sfm_result.model);
       source = "colmap";
     }
@@ -407,6 +426,7 @@ void stage_cloud(RunState& s, const MeasureOptions& o) {
   std::vector<std::array<std::uint8_t, 3>> unused;
   s.joint.hand_points.clear();
   read_point_ply(s.workspace.stage_dir("cloud") / "hand_points.ply", s.joint.hand_points, unused);
+  s.joint.has_cloud = true;
 }
 
 // ---- joints and results -------------------------------------------------------------------
@@ -458,8 +478,7 @@ json row_json(const MeasuredAngle& r) {
 }
 
 json stage_results(RunState& s, const MeasureOptions& o, const std::filesystem::path& photos) {
-  const HandFrame frame = hand_frame(s.joint.hand_points);
-  const DensityField field(s.joint.hand_points, frame);
+  const std::unique_ptr<DensityField> field = cloud_density(s.joint);
   const Handedness handedness = decide_handedness(s, o);
   const std::string subject = o.subject.empty() ? default_subject(photos) : o.subject;
 
@@ -468,7 +487,9 @@ json stage_results(RunState& s, const MeasureOptions& o, const std::filesystem::
   HandEstimate default_estimate;
   for (Triangulation t : {Triangulation::kPaper, Triangulation::kRobust}) {
     for (Refinement r : all_refinements()) {
-      const HandEstimate estimate = estimate_from_inputs(s.joint, t, r, field, handedness, o.joints);
+      if (!s.joint.has_cloud && method_needs_cloud(t, r, o.joints)) continue;
+      const HandEstimate estimate =
+          estimate_from_inputs(s.joint, t, r, field.get(), handedness, o.joints);
       json points = json::array();
       for (const auto& p : estimate.points) points.push_back(point_json(p));
       estimates[std::string(triangulation_name(t)) + "+" + std::string(refinement_name(r))] =
@@ -504,17 +525,21 @@ json stage_results(RunState& s, const MeasureOptions& o, const std::filesystem::
                      {"landmarks", landmark_source_name(s.joint.landmarks[v].source)},
                      {"mask", !s.joint.masks[v].empty()}});
   }
-  return {{"subject", subject},
+  json result = {{"subject", subject},
           {"hand", handedness_name(handedness)},
           {"hand_source", o.hand ? "option" : "mediapipe"},
           {"default_method", method_name(o.triangulation, o.refinement, o.definition)},
           {"angles", rows},
           {"points", estimates},
           {"views", views},
-          {"hand_frame", {{"centroid", {frame.centroid.x(), frame.centroid.y(), frame.centroid.z()}},
-                          {"axis", {frame.axis.x(), frame.axis.y(), frame.axis.z()}},
-                          {"length", frame.length}}},
           {"results_key", s.key("results")}};
+  if (field) {
+    const HandFrame& frame = field->frame();
+    result["hand_frame"] = {{"centroid", {frame.centroid.x(), frame.centroid.y(), frame.centroid.z()}},
+                            {"axis", {frame.axis.x(), frame.axis.y(), frame.axis.z()}},
+                            {"length", frame.length}};
+  }
+  return result;
 }
 
 }  // namespace
@@ -544,8 +569,14 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   timed("poses", [&] { stage_poses(s, options); });
   timed("landmarks", [&] { stage_landmarks(s, options); });
   timed("masks", [&] { stage_masks(s, options); });
-  timed("splats", [&] { stage_splats(s, options); });
-  timed("cloud", [&] { stage_cloud(s, options); });
+  if (options.needs_cloud()) {
+    timed("splats", [&] { stage_splats(s, options); });
+    timed("cloud", [&] { stage_cloud(s, options); });
+  } else {
+    const std::string why = "not needed: the chosen method reads only the landmarks and masks";
+    skip_stage(s, "splats", why);
+    skip_stage(s, "cloud", why);
+  }
   const auto start = Clock::now();
   json result = stage_results(s, options, photos_abs);
   s.timings["joints_and_angles"] = seconds_since(start);

@@ -7,6 +7,7 @@
 //   masks      GrabCut from each view's landmarks, or the user's --masks
 //   splats     Gaussian splats trained on the views with the masks, or the user's --splat
 //   cloud      splat means carved by the masks (the hand point cloud)
+//              (both only when needs_cloud(); otherwise absent from the workspace)
 //   joints     the 21 points by every triangulation x refinement, with QC
 //   results    angles.csv (the default method), angles_all.csv, result.json, PLYs
 //
@@ -48,7 +49,12 @@ struct MeasureOptions {
   // Masks.
   std::optional<std::filesystem::path> masks;
   LandmarkGrabCutOptions grabcut;
-  // Splats.
+  // Splats. Trained (and carved into the hand cloud) only when asked for, when a splat file is
+  // given or when a chosen method reads the cloud (needs_cloud()): the default method and the
+  // hand fit without its cloud term read only landmarks and masks, and training costs more
+  // than every other stage but COLMAP (BENCHMARKS.md, measure). With the cloud, angles_all.csv
+  // holds every method; without it, the methods that do not read it.
+  bool splats = false;
   std::optional<std::filesystem::path> splat_ply;
   // 1000 steps: the joints come from the landmarks first, the cloud refines and checks them,
   // and training is the slowest stage after COLMAP (BENCHMARKS.md, measure).
@@ -62,9 +68,10 @@ struct MeasureOptions {
   AngleDefinition definition = AngleDefinition::kAnatomical;
 
   void check() const;
+  bool needs_cloud() const;
 };
 HS_DESCRIBE(MeasureOptions, subject, hand, max_size, colmap_model, transforms, colmap, min_registered,
-            landmarker, recover, recovery, masks, grabcut, splat_ply, train, train_size, carve,
+            landmarker, recover, recovery, masks, grabcut, splats, splat_ply, train, train_size, carve,
             joints, triangulation, refinement, definition)
 
 // The stages in order, each with the options its key covers (a file or folder the user brings

@@ -6,7 +6,9 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <algorithm>
 #include <fstream>
+#include <sstream>
 
 #include "handsplatter/core/error.h"
 #include "handsplatter/stats/angle_table.h"
@@ -17,8 +19,10 @@ namespace {
 
 const std::filesystem::path& capture() { return testing::shared_test_capture(); }
 
+// With the splats, so that every stage and every method runs.
 MeasureOptions quick_options() {
   MeasureOptions o;
+  o.splats = true;
   o.colmap_model = capture() / "truth";
   o.max_size = 640;
   o.train.iterations = 400;
@@ -109,6 +113,75 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
   const auto after = stamps(out);
   EXPECT_EQ(after.at("splats"), before.at("splats"));
   EXPECT_NE(after.at("cloud"), before.at("cloud"));
+}
+
+std::vector<std::string> csv_fields(const std::string& line) {
+  std::vector<std::string> fields;
+  std::istringstream in(line);
+  for (std::string f; std::getline(in, f, ',');) fields.push_back(f);
+  return fields;
+}
+
+// The methods angles_all.csv holds, in order of first appearance.
+std::vector<std::string> methods_of(const std::filesystem::path& angles_csv) {
+  std::istringstream in(read_text(angles_csv));
+  std::string line;
+  std::getline(in, line);
+  const auto header = csv_fields(line);
+  const auto column = std::find(header.begin(), header.end(), "method") - header.begin();
+  std::vector<std::string> methods;
+  while (std::getline(in, line)) {
+    const auto fields = csv_fields(line);
+    if (column >= static_cast<std::ptrdiff_t>(fields.size())) continue;
+    if (std::find(methods.begin(), methods.end(), fields[column]) == methods.end()) {
+      methods.push_back(fields[column]);
+    }
+  }
+  return methods;
+}
+
+TEST(Measure, DefaultMethodNeedsNoSplats) {
+  const auto photos = capture() / "images";
+  const auto with = std::filesystem::temp_directory_path() / "hs_measure_test_with_splats";
+  const auto without = std::filesystem::temp_directory_path() / "hs_measure_test_without";
+  std::filesystem::remove_all(with);
+  std::filesystem::remove_all(without);
+  MeasureOptions plain = quick_options();
+  plain.splats = false;
+  EXPECT_FALSE(plain.needs_cloud());
+  const nlohmann::json result = run_measure(photos, without, plain);
+  EXPECT_FALSE(std::filesystem::exists(without / "splats"));
+  EXPECT_FALSE(std::filesystem::exists(without / "cloud"));
+  EXPECT_TRUE(result["stages"]["splats"].contains("skipped"));
+  EXPECT_FALSE(result["timings_s"].contains("splats"));
+  EXPECT_EQ(methods_of(without / "angles_all.csv"),
+            (std::vector<std::string>{"robust+none+paper", "robust+none+anatomical",
+                                      "robust+handfit+paper", "robust+handfit+anatomical"}));
+  EXPECT_NE(read_text(without / "report.html").find("not needed"), std::string::npos)
+      << "the report says why there is no cloud";
+
+  // The default method reads no cloud: its angles are the same to the byte with the splats.
+  run_measure(photos, with, quick_options());
+  EXPECT_EQ(read_text(without / "angles.csv"), read_text(with / "angles.csv"));
+  EXPECT_EQ(methods_of(with / "angles_all.csv").size(), 16u);
+
+  // A method that reads the cloud trains the splats on its own.
+  MeasureOptions paper = plain;
+  paper.triangulation = Triangulation::kPaper;
+  EXPECT_TRUE(paper.needs_cloud());
+  run_measure(photos, without, paper);
+  EXPECT_TRUE(std::filesystem::exists(without / "cloud" / "hand_points.ply"));
+  // Back to the default method: the still-current cloud stays for the cloud methods of `sweep`...
+  run_measure(photos, without, plain);
+  EXPECT_TRUE(std::filesystem::exists(without / "cloud" / "hand_points.ply"));
+  // ...but once the masks change it no longer follows from them and is removed, not left to
+  // look current.
+  plain.grabcut.iterations += 1;
+  run_measure(photos, without, plain);
+  EXPECT_FALSE(std::filesystem::exists(without / "splats"));
+  EXPECT_FALSE(std::filesystem::exists(without / "cloud"));
+  std::filesystem::remove_all(with);
+  std::filesystem::remove_all(without);
 }
 
 TEST(Measure, RefusesTooFewRegisteredViews) {

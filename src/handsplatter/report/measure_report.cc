@@ -117,8 +117,13 @@ void views_section(std::ostringstream& out, const json& result) {
   }
   if (stages.contains("cloud")) {
     const json& c = stages["cloud"];
-    out << "<li>Hand point cloud: " << html_escape(text_of(c, "points")) << " of "
-        << html_escape(text_of(c, "splats")) << " Gaussian splats inside the masks.</li>\n";
+    if (c.is_object() && c.contains("skipped")) {
+      out << "<li>Gaussian splats and hand point cloud: not made (" << html_escape(text_of(c, "skipped"))
+          << ").</li>\n";
+    } else {
+      out << "<li>Hand point cloud: " << html_escape(text_of(c, "points")) << " of "
+          << html_escape(text_of(c, "splats")) << " Gaussian splats inside the masks.</li>\n";
+    }
   }
   out << "</ul>\n";
   const json skipped = result.value("skipped_photos", json::array());

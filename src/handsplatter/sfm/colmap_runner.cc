@@ -1,5 +1,6 @@
 #include "handsplatter/sfm/colmap_runner.h"
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 
@@ -13,6 +14,7 @@ void ColmapOptions::check() const {
   if (max_image_size < 100) throw UsageError("the SIFT image size cap is too small", "--sfm-max-size");
   if (max_features < 100) throw UsageError("at least 100 SIFT features per image are needed", "--sfm-features");
   if (exhaustive_up_to < 2) throw UsageError("exhaustive_up_to must be at least 2", "colmap options");
+  if (neighbours < 1) throw UsageError("each image needs at least 1 neighbour to match", "colmap options");
   if (!(retry_below >= 0 && retry_below <= 1)) {
     throw UsageError("the registered fraction that triggers a retry must be within 0-1", "colmap options");
   }
@@ -26,6 +28,16 @@ void ColmapOptions::check() const {
 }
 
 namespace fs = std::filesystem;
+
+std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours) {
+  std::vector<std::pair<int, int>> pairs;
+  for (int i = 0; i < n; ++i) {
+    for (int j = i + 1; j < n; ++j) {
+      if (std::min(j - i, n - (j - i)) <= neighbours) pairs.emplace_back(i, j);
+    }
+  }
+  return pairs;
+}
 
 namespace {
 
@@ -104,18 +116,32 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
                "--SiftExtraction.num_threads", threads, "--SiftExtraction.max_image_size",
                std::to_string(options.max_image_size), "--SiftExtraction.max_num_features",
                std::to_string(options.max_features)});
-  const bool exhaustive =
-      options.matcher == ColmapMatcher::kExhaustive ||
-      (options.matcher == ColmapMatcher::kAuto &&
-       static_cast<int>(image_names.size()) <= options.exhaustive_up_to);
-  auto match = [&](const fs::path& db, bool guided) {
+  const int n = static_cast<int>(image_names.size());
+  const bool may_match_all = options.matcher != ColmapMatcher::kSequential && n <= options.exhaustive_up_to;
+  // COLMAP's pair list is a name and a name per line, split at spaces; its own sequential
+  // matcher (no wrap-around) serves names it could not read back.
+  const bool listable = std::none_of(image_names.begin(), image_names.end(), [](const std::string& name) {
+    return name.find_first_of(" \t\r\n") != std::string::npos;
+  });
+  auto match = [&](const fs::path& db, bool all_pairs, bool guided) {
     std::vector<std::string> args = {"--database_path", db.string(), "--SiftMatching.use_gpu", "0",
                                      "--SiftMatching.num_threads", threads};
     if (guided) args.insert(args.end(), {"--SiftMatching.guided_matching", "1"});
-    if (exhaustive) {
+    if (all_pairs) {
       colmap.step("exhaustive_matcher", args);
+    } else if (listable) {
+      const auto pairs_file = workspace / "pairs.txt";
+      std::ofstream out(pairs_file);
+      for (const auto& [i, j] : neighbour_pairs(n, options.neighbours)) {
+        out << image_names[i] << ' ' << image_names[j] << '\n';
+      }
+      if (!out) throw Error("cannot write the image pair list", pairs_file.string());
+      out.close();
+      args.insert(args.end(), {"--match_list_path", pairs_file.string(), "--match_type", "pairs"});
+      colmap.step("matches_importer", args);
     } else {
-      args.insert(args.end(), {"--SequentialMatching.overlap", "10"});
+      args.insert(args.end(), {"--SequentialMatching.overlap", std::to_string(options.neighbours),
+                               "--SequentialMatching.quadratic_overlap", "0"});
       colmap.step("sequential_matcher", args);
     }
   };
@@ -134,7 +160,8 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   // The matchers skip pairs a database already holds, so the retry starts from a copy taken
   // before matching.
   fs::copy_file(database, features, fs::copy_options::overwrite_existing);
-  match(database, false);
+  const bool all_first = options.matcher == ColmapMatcher::kExhaustive;
+  match(database, all_first, false);
   map(database, sparse, nullptr);
 
   SfmResult result;
@@ -151,6 +178,18 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     }
   };
   keep_largest(sparse);
+  result.matched_pairs = all_first ? n * (n - 1) / 2 : static_cast<int>(neighbour_pairs(n, options.neighbours).size());
+  if (!all_first && options.matcher == ColmapMatcher::kAuto && may_match_all &&
+      result.registered < options.retry_below * result.total) {
+    log_info("COLMAP registered " + std::to_string(result.registered) + " of " +
+             std::to_string(result.total) + " images from neighbouring photos; matching every pair");
+    match(database, true, false);
+    const fs::path models = workspace / "sparse_all_pairs";
+    map(database, models, nullptr);
+    result.widened = true;
+    result.matched_pairs = n * (n - 1) / 2;
+    keep_largest(models);
+  }
   result.first_registered = result.registered;
   for (std::size_t k = 0; k < options.retries.size(); ++k) {
     if (result.registered >= options.retry_below * result.total) break;
@@ -160,7 +199,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
                 (k == 0 ? " after guided matching" : ""));
     if (k == 0) {
       fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
-      match(retry_database, true);
+      match(retry_database, may_match_all, true);
     }
     const fs::path models = workspace / ("sparse_retry" + std::to_string(k + 1));
     map(retry_database, models, &options.retries[k]);

@@ -1,12 +1,15 @@
 // Camera poses from photos with the real COLMAP binary (Debian's 3.8, CPU, headless).
 //
 //   feature_extractor (one shared camera, images capped at max_image_size)
-//   -> exhaustive_matcher (small sets) or sequential_matcher (long ones)
+//   -> matching: each image with its `neighbours` on either side in file order, the last wrapping
+//      round to the first (a capture is a walk around the hand; a full circle closes), or every
+//      pair (kExhaustive)
 //   -> mapper -> the model with the most registered images
-//   -> while the largest model registers fewer than `retry_below` of the images: the same
-//      features matched again with guided matching (more inliers on wide baselines, once) and
-//      mapped with looser absolute-pose thresholds, each of `retries` in turn; the largest of
-//      all the models is kept
+//   -> kAuto, when that model registers fewer than `retry_below` of the images: the pairs the
+//      neighbours left out matched too (COLMAP skips the pairs a database holds) and mapped again
+//   -> while the largest model still registers fewer than `retry_below`: the same features matched
+//      again with guided matching (more inliers on wide baselines, once) and mapped with looser
+//      absolute-pose thresholds, each of `retries` in turn; the largest of all the models is kept
 //
 // A retry costs a matching and a mapping, so it runs only on captures that need it: at the ends
 // of a hand-held arc the views are grazing and far apart, and COLMAP's default thresholds (30
@@ -29,6 +32,7 @@
 
 namespace hs {
 
+// kAuto: neighbours, every pair when too few register; kSequential: neighbours only.
 enum class ColmapMatcher { kAuto, kExhaustive, kSequential };
 
 // One looser mapping: Mapper.abs_pose_min_num_inliers and abs_pose_min_inlier_ratio (COLMAP's
@@ -42,7 +46,8 @@ HS_DESCRIBE(ColmapRetry, min_inliers, min_inlier_ratio)
 struct ColmapOptions {
   std::string binary = "colmap";
   ColmapMatcher matcher = ColmapMatcher::kAuto;
-  int exhaustive_up_to = 60;          // kAuto: exhaustive for at most this many images
+  int neighbours = 5;                 // matched on either side of an image in file order
+  int exhaustive_up_to = 60;          // kAuto: every pair only for at most this many images
   int max_image_size = 1600;          // SIFT on images capped at this many pixels per side
   // COLMAP's own default is 8192; exhaustive matching costs grow with its square, and 2048 still
   // registered every view of the synthetic captures (BENCHMARKS.md, measure).
@@ -56,7 +61,7 @@ struct ColmapOptions {
   std::vector<ColmapRetry> retries = {{15, 0.15}, {10, 0.10}};
   void check() const;
 };
-HS_DESCRIBE(ColmapOptions, binary, matcher, exhaustive_up_to, max_image_size, max_features, camera_model, threads, step_timeout_s, retry_below, retries)
+HS_DESCRIBE(ColmapOptions, binary, matcher, neighbours, exhaustive_up_to, max_image_size, max_features, camera_model, threads, step_timeout_s, retry_below, retries)
 
 struct SfmResult {
   ColmapModel model;                    // the largest model, in the original images' pixels
@@ -65,7 +70,13 @@ struct SfmResult {
   int total = 0;
   int retries = 0;            // looser mappings that ran (a model is kept only when larger)
   int first_registered = 0;   // what the first mapping registered
+  int matched_pairs = 0;      // image pairs matched before any retry
+  bool widened = false;       // kAuto matched every pair after the neighbours registered too few
 };
+
+// The image pairs (i < j, indices into the images in file order) each within `neighbours` of
+// the other around the circle of `n`: every pair once, all of them when 2 * neighbours >= n - 1.
+std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours);
 
 // `image_names` are file names inside `image_folder`. Throws hs::Error when COLMAP is missing,
 // a step fails or runs past `step_timeout_s`, or no model is produced.

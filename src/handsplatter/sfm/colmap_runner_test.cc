@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <set>
 
 #include <Eigen/Geometry>
 
@@ -32,6 +33,8 @@ TEST(ColmapRunner, RegistersTheCaptureWithTheTrueCameraCentres) {
   const SfmResult result = run_colmap(images, before, workspace, ColmapOptions{});
   EXPECT_EQ(names_in(images), before);  // the image folder is only read
   EXPECT_GE(result.registered, 22) << "of " << result.total;  // 90% of 24
+  EXPECT_FALSE(result.widened) << "a walk around the hand registers from neighbouring photos";
+  EXPECT_EQ(result.matched_pairs, 24 * ColmapOptions{}.neighbours);
 
   // COLMAP's frame is arbitrary: compare after the best similarity onto the truth.
   const PoseErrorReport error = compare_poses(result.model, read_colmap_model(capture_dir() / "truth"));
@@ -44,6 +47,25 @@ TEST(ColmapRunner, RegistersTheCaptureWithTheTrueCameraCentres) {
   // Within 2% of the arc's extent (a few millimetres on a ~40 cm arc), and within a degree.
   EXPECT_LT(error.max_centre_error, 0.02 * extent) << "worst centre error " << error.max_centre_error << " mm over " << extent;
   EXPECT_LT(error.max_rotation_deg, 1.0);
+}
+
+TEST(ColmapRunner, NeighbourPairsWrapRoundAndNeverRepeat) {
+  const auto pairs = neighbour_pairs(24, 5);
+  EXPECT_EQ(pairs.size(), 24u * 5);
+  std::set<std::pair<int, int>> unique(pairs.begin(), pairs.end());
+  EXPECT_EQ(unique.size(), pairs.size());
+  std::vector<int> degree(24, 0);
+  for (const auto& [i, j] : pairs) {
+    EXPECT_LT(i, j);
+    ++degree[i];
+    ++degree[j];
+  }
+  for (int d : degree) EXPECT_EQ(d, 10);
+  EXPECT_TRUE(unique.count({0, 23}) && unique.count({0, 19}) && unique.count({3, 8}));
+  EXPECT_FALSE(unique.count({0, 18}) || unique.count({3, 9}));
+  EXPECT_EQ(neighbour_pairs(9, 4).size(), 36u) << "every pair, once";
+  EXPECT_EQ(neighbour_pairs(9, 40).size(), 36u);
+  EXPECT_EQ(neighbour_pairs(2, 1), (std::vector<std::pair<int, int>>{{0, 1}}));
 }
 
 TEST(ColmapRunner, MissingBinaryAndTooFewImagesAreClearErrors) {
@@ -72,13 +94,14 @@ TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
     std::filesystem::copy_file(capture_dir() / "images" / name, dir / "images" / name);
   }
   const cv::Mat first = read_image_rgb(dir / "images" / names.front());
-  names.push_back("blank.png");
+  names.push_back("blank image.png");  // a space: COLMAP's pair list cannot name it
   write_image(dir / "images" / names.back(), cv::Mat(first.size(), CV_8UC3, cv::Scalar(90, 90, 90)));
   const SfmResult result = run_colmap(dir / "images", names, dir / "ws", ColmapOptions{});
+  EXPECT_TRUE(result.widened) << "too few registered from neighbours, so every pair is matched";
   EXPECT_EQ(result.retries, 2) << "the blank image never registers, so both looser mappings run";
   EXPECT_GE(result.registered, result.first_registered);
   EXPECT_EQ(result.registered, 8);
-  for (const auto& [id, image] : result.model.images) EXPECT_NE(image.name, "blank.png");
+  for (const auto& [id, image] : result.model.images) EXPECT_NE(image.name, "blank image.png");
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "features.db"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "database_retry.db"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "sparse_retry2"));
