@@ -21,7 +21,8 @@ fi
 for run in 1 2 3; do
   rm -rf "$out/run$run"
   /usr/bin/time -f '%e %U %S' -o "$out/run$run.time" \
-    "$HS" --quiet measure "$out/capture/images" --out "$out/run$run" --subject synthetic "$@"
+    "$HS" --quiet measure "$out/capture/images" --out "$out/run$run" --subject synthetic "$@" \
+    > "$out/run$run.log"
   "$HS" inspect --json --truth "$out/capture/truth" "$out/run$run/poses/sparse" > "$out/run$run.poses.json"
 done
 python3 - "$out" <<'PY'
@@ -29,11 +30,13 @@ import json, statistics, sys
 out = sys.argv[1]
 runs = [json.load(open(f"{out}/run{k}/result.json")) for k in (1, 2, 3)]
 times = [open(f"{out}/run{k}.time").read().split() for k in (1, 2, 3)]
-stages = list(runs[0]["timings_s"])
+order = ["images", "poses", "landmarks", "masks", "splats", "cloud", "joints_and_angles"]
+stages = [s for s in order if s in runs[0]["timings_s"]] + \
+         [s for s in runs[0]["timings_s"] if s not in order]
 print("| | run 1 | run 2 | run 3 | median |")
 print("| --- | --- | --- | --- | --- |")
 for stage in stages:
-    values = [r["timings_s"][stage] for r in runs]
+    values = [r["timings_s"].get(stage, 0.0) for r in runs]
     print(f"| {stage} | " + " | ".join(f"{v:.1f} s" for v in values) +
           f" | {statistics.median(values):.1f} s |")
 wall = [float(t[0]) for t in times]

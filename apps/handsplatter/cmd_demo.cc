@@ -24,6 +24,7 @@ struct DemoArgs {
   // Smaller than a phone's photos so the whole demo stays within a few minutes on two cores.
   std::string size = "960x720";
   std::uint64_t seed = 1;
+  bool splats = false;
   int iterations = 1000;
   MeasureArgs measure;
 };
@@ -70,7 +71,11 @@ void register_demo(CLI::App& app) {
   cmd->add_option("--views", args->views, "Photos along the arc (15-30)")->capture_default_str();
   cmd->add_option("--size", args->size, "Photo size WxH")->capture_default_str();
   cmd->add_option("--seed", args->seed, "Seed of the synthetic capture")->capture_default_str();
-  cmd->add_option("--iterations", args->iterations, "Splat training iterations")->capture_default_str();
+  cmd->add_flag("--splats", args->splats,
+                "Also train the Gaussian splats and carve the hand cloud (the cloud methods in "
+                "angles_all.csv; the default method does not read them)");
+  cmd->add_option("--iterations", args->iterations, "Splat training iterations (with --splats)")
+      ->capture_default_str();
   cmd->callback([args] {
     CaptureOptions capture;
     capture.pose = "rest";
@@ -95,6 +100,7 @@ void register_demo(CLI::App& app) {
     MeasureOptions options = resolve_measure_options(args->measure);
     options.subject = "demo";
     options.max_size = std::max(capture.width, capture.height);
+    options.splats = args->splats;
     options.train.iterations = args->iterations;
     const auto measure_dir = out / "measure";
     const nlohmann::json result = run_measure(capture_dir / "images", measure_dir, options);

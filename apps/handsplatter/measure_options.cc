@@ -28,6 +28,10 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
       ->group(poses)->check(CLI::PositiveNumber)->capture_default_str();
   cmd.add_option("--sfm-max-size", o.colmap.max_image_size, "Long side of the images COLMAP's SIFT sees, px")
       ->group(poses)->capture_default_str();
+  cmd.add_option("--sfm-upsample-below", o.colmap.upsample_below,
+                 "COLMAP's SIFT doubles the images (finer features, about 4x the extraction time) "
+                 "when their long side is under this, px (0: never)")
+      ->group(poses)->check(CLI::NonNegativeNumber)->capture_default_str();
   cmd.add_option("--sfm-features", o.colmap.max_features, "Most SIFT features per image COLMAP keeps")
       ->group(poses)->capture_default_str();
   cmd.add_option("--sfm-retry-below", o.colmap.retry_below,

@@ -5,6 +5,7 @@
 #include <fstream>
 
 #include "handsplatter/core/error.h"
+#include "handsplatter/core/image.h"
 #include "handsplatter/core/log.h"
 #include "handsplatter/core/subprocess.h"
 
@@ -14,6 +15,7 @@ void ColmapOptions::check() const {
   if (max_image_size < 100) throw UsageError("the SIFT image size cap is too small", "--sfm-max-size");
   if (max_features < 100) throw UsageError("at least 100 SIFT features per image are needed", "--sfm-features");
   if (exhaustive_up_to < 2) throw UsageError("exhaustive_up_to must be at least 2", "colmap options");
+  if (upsample_below < 0) throw UsageError("the size below which SIFT doubles the images must not be negative", "colmap options");
   if (neighbours < 1) throw UsageError("each image needs at least 1 neighbour to match", "colmap options");
   if (!(retry_below >= 0 && retry_below <= 1)) {
     throw UsageError("the registered fraction that triggers a retry must be within 0-1", "colmap options");
@@ -108,16 +110,19 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     if (!out) throw Error("cannot write the image list", list.string());
   }
   ColmapSession colmap(options, workspace);
+  const cv::Mat first = read_image_rgb(image_folder / image_names.front());
+  const int sift_side = std::min(std::max(first.cols, first.rows), options.max_image_size);
+  const int first_octave = sift_side < options.upsample_below ? -1 : 0;
   const std::string threads = std::to_string(options.threads);
   colmap.step("feature_extractor",
               {"--database_path", database.string(), "--image_path", image_folder.string(),
                "--image_list_path", list.string(), "--ImageReader.single_camera", "1",
                "--ImageReader.camera_model", options.camera_model, "--SiftExtraction.use_gpu", "0",
                "--SiftExtraction.num_threads", threads, "--SiftExtraction.max_image_size",
-               std::to_string(options.max_image_size), "--SiftExtraction.max_num_features",
+               std::to_string(options.max_image_size), "--SiftExtraction.first_octave",
+               std::to_string(first_octave), "--SiftExtraction.max_num_features",
                std::to_string(options.max_features)});
   const int n = static_cast<int>(image_names.size());
-  const bool may_match_all = options.matcher != ColmapMatcher::kSequential && n <= options.exhaustive_up_to;
   // COLMAP's pair list is a name and a name per line, split at spaces; its own sequential
   // matcher (no wrap-around) serves names it could not read back.
   const bool listable = std::none_of(image_names.begin(), image_names.end(), [](const std::string& name) {
@@ -178,32 +183,34 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     }
   };
   keep_largest(sparse);
-  result.matched_pairs = all_first ? n * (n - 1) / 2 : static_cast<int>(neighbour_pairs(n, options.neighbours).size());
-  if (!all_first && options.matcher == ColmapMatcher::kAuto && may_match_all &&
-      result.registered < options.retry_below * result.total) {
-    log_info("COLMAP registered " + std::to_string(result.registered) + " of " +
-             std::to_string(result.total) + " images from neighbouring photos; matching every pair");
-    match(database, true, false);
-    const fs::path models = workspace / "sparse_all_pairs";
-    map(database, models, nullptr);
-    result.widened = true;
-    result.matched_pairs = n * (n - 1) / 2;
-    keep_largest(models);
-  }
   result.first_registered = result.registered;
-  for (std::size_t k = 0; k < options.retries.size(); ++k) {
-    if (result.registered >= options.retry_below * result.total) break;
+  result.matched_pairs = all_first ? n * (n - 1) / 2 : static_cast<int>(neighbour_pairs(n, options.neighbours).size());
+  auto too_few = [&] { return result.registered < options.retry_below * result.total; };
+  for (std::size_t k = 0; k < options.retries.size() && too_few(); ++k) {
     log_warning("COLMAP registered " + std::to_string(result.registered) + " of " +
                 std::to_string(result.total) + " images; mapping again with looser registration (" +
                 std::to_string(options.retries[k].min_inliers) + " inliers)" +
                 (k == 0 ? " after guided matching" : ""));
     if (k == 0) {
       fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
-      match(retry_database, may_match_all, true);
+      match(retry_database, all_first, true);
     }
     const fs::path models = workspace / ("sparse_retry" + std::to_string(k + 1));
     map(retry_database, models, &options.retries[k]);
     result.retries = static_cast<int>(k + 1);
+    keep_largest(models);
+  }
+  // Photos not taken in the order of the walk: their neighbours in file order may not overlap.
+  // Last, as on a walk the pairs it adds see too little of each other to register a view.
+  if (too_few() && options.matcher == ColmapMatcher::kAuto && n <= options.exhaustive_up_to) {
+    log_warning("COLMAP registered " + std::to_string(result.registered) + " of " +
+                std::to_string(result.total) + " images; matching every pair of photos");
+    if (result.retries == 0) fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
+    match(retry_database, true, true);
+    const fs::path models = workspace / "sparse_all_pairs";
+    map(retry_database, models, options.retries.empty() ? nullptr : &options.retries.back());
+    result.widened = true;
+    result.matched_pairs = n * (n - 1) / 2;
     keep_largest(models);
   }
   fs::remove(features);

@@ -5,11 +5,12 @@
 //      round to the first (a capture is a walk around the hand; a full circle closes), or every
 //      pair (kExhaustive)
 //   -> mapper -> the model with the most registered images
-//   -> kAuto, when that model registers fewer than `retry_below` of the images: the pairs the
-//      neighbours left out matched too (COLMAP skips the pairs a database holds) and mapped again
-//   -> while the largest model still registers fewer than `retry_below`: the same features matched
-//      again with guided matching (more inliers on wide baselines, once) and mapped with looser
-//      absolute-pose thresholds, each of `retries` in turn; the largest of all the models is kept
+//   -> while the largest model registers fewer than `retry_below` of the images: the same
+//      features matched again with guided matching (more inliers on wide baselines, once) and
+//      mapped with looser absolute-pose thresholds, each of `retries` in turn
+//   -> kAuto, when still too few: every pair matched (guided) and mapped with the loosest
+//      thresholds, for photos whose file order is not the order they were taken in
+//   the largest of all the models is kept.
 //
 // A retry costs a matching and a mapping, so it runs only on captures that need it: at the ends
 // of a hand-held arc the views are grazing and far apart, and COLMAP's default thresholds (30
@@ -32,7 +33,7 @@
 
 namespace hs {
 
-// kAuto: neighbours, every pair when too few register; kSequential: neighbours only.
+// kAuto: neighbours, every pair as a last resort; kSequential: neighbours only.
 enum class ColmapMatcher { kAuto, kExhaustive, kSequential };
 
 // One looser mapping: Mapper.abs_pose_min_num_inliers and abs_pose_min_inlier_ratio (COLMAP's
@@ -49,6 +50,11 @@ struct ColmapOptions {
   int neighbours = 5;                 // matched on either side of an image in file order
   int exhaustive_up_to = 60;          // kAuto: every pair only for at most this many images
   int max_image_size = 1600;          // SIFT on images capped at this many pixels per side
+  // SIFT on the images doubled (SiftExtraction.first_octave -1, COLMAP's default) only when
+  // their long side, after max_image_size, is under this: 640 px photos at their own size give
+  // too few features to register (colmap_runner_test), while above it doubling costs about four
+  // times the extraction for no more registered views (BENCHMARKS.md, measure). 0: never.
+  int upsample_below = 800;
   // COLMAP's own default is 8192; exhaustive matching costs grow with its square, and 2048 still
   // registered every view of the synthetic captures (BENCHMARKS.md, measure).
   int max_features = 2048;
@@ -61,7 +67,7 @@ struct ColmapOptions {
   std::vector<ColmapRetry> retries = {{15, 0.15}, {10, 0.10}};
   void check() const;
 };
-HS_DESCRIBE(ColmapOptions, binary, matcher, neighbours, exhaustive_up_to, max_image_size, max_features, camera_model, threads, step_timeout_s, retry_below, retries)
+HS_DESCRIBE(ColmapOptions, binary, matcher, neighbours, exhaustive_up_to, max_image_size, upsample_below, max_features, camera_model, threads, step_timeout_s, retry_below, retries)
 
 struct SfmResult {
   ColmapModel model;                    // the largest model, in the original images' pixels
@@ -71,7 +77,7 @@ struct SfmResult {
   int retries = 0;            // looser mappings that ran (a model is kept only when larger)
   int first_registered = 0;   // what the first mapping registered
   int matched_pairs = 0;      // image pairs matched before any retry
-  bool widened = false;       // kAuto matched every pair after the neighbours registered too few
+  bool widened = false;       // kAuto matched every pair after the neighbours and retries registered too few
 };
 
 // The image pairs (i < j, indices into the images in file order) each within `neighbours` of
