@@ -186,26 +186,36 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   result.first_registered = result.registered;
   result.matched_pairs = all_first ? n * (n - 1) / 2 : static_cast<int>(neighbour_pairs(n, options.neighbours).size());
   auto too_few = [&] { return result.registered < options.retry_below * result.total; };
-  for (std::size_t k = 0; k < options.retries.size() && too_few(); ++k) {
+  auto report = [&](const std::string& next) {
     log_warning("COLMAP registered " + std::to_string(result.registered) + " of " +
-                std::to_string(result.total) + " images; mapping again with looser registration (" +
-                std::to_string(options.retries[k].min_inliers) + " inliers)" +
-                (k == 0 ? " after guided matching" : ""));
+                std::to_string(result.total) + " images; " + next);
+  };
+  // Looser thresholds on the matches there are cost a mapping each; guided matching costs up to
+  // four times the first matching (BENCHMARKS.md, measure), so it comes after them.
+  for (std::size_t k = 0; k < options.retries.size() && too_few(); ++k) {
+    report("mapping again with looser registration (" + std::to_string(options.retries[k].min_inliers) + " inliers)");
+    const fs::path models = workspace / ("sparse_looser" + std::to_string(k + 1));
+    map(database, models, &options.retries[k]);
+    ++result.retries;
+    keep_largest(models);
+  }
+  for (std::size_t k = 0; k < options.retries.size() && too_few(); ++k) {
+    report("mapping again with looser registration (" + std::to_string(options.retries[k].min_inliers) +
+           " inliers)" + (k == 0 ? " after guided matching" : ""));
     if (k == 0) {
       fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
       match(retry_database, all_first, true);
     }
     const fs::path models = workspace / ("sparse_retry" + std::to_string(k + 1));
     map(retry_database, models, &options.retries[k]);
-    result.retries = static_cast<int>(k + 1);
+    ++result.retries;
     keep_largest(models);
   }
   // Photos not taken in the order of the walk: their neighbours in file order may not overlap.
   // Last, as on a walk the pairs it adds see too little of each other to register a view.
   if (too_few() && options.matcher == ColmapMatcher::kAuto && n <= options.exhaustive_up_to) {
-    log_warning("COLMAP registered " + std::to_string(result.registered) + " of " +
-                std::to_string(result.total) + " images; matching every pair of photos");
-    if (result.retries == 0) fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
+    report("matching every pair of photos");
+    if (options.retries.empty()) fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
     match(retry_database, true, true);
     const fs::path models = workspace / "sparse_all_pairs";
     map(retry_database, models, options.retries.empty() ? nullptr : &options.retries.back());

@@ -5,9 +5,10 @@
 //      round to the first (a capture is a walk around the hand; a full circle closes), or every
 //      pair (kExhaustive)
 //   -> mapper -> the model with the most registered images
-//   -> while the largest model registers fewer than `retry_below` of the images: the same
-//      features matched again with guided matching (more inliers on wide baselines, once) and
-//      mapped with looser absolute-pose thresholds, each of `retries` in turn
+//   -> while the largest model registers fewer than `retry_below` of the images: mapped again
+//      with looser absolute-pose thresholds, each of `retries` in turn; then the same features
+//      matched again with guided matching (more inliers on wide baselines, once) and mapped with
+//      each of `retries` again
 //   -> kAuto, when still too few: every pair matched (guided) and mapped with the loosest
 //      thresholds, for photos whose file order is not the order they were taken in
 //   the largest of all the models is kept.

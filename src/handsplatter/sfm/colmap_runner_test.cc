@@ -98,19 +98,23 @@ TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
   write_image(dir / "images" / names.back(), cv::Mat(first.size(), CV_8UC3, cv::Scalar(90, 90, 90)));
   const SfmResult result = run_colmap(dir / "images", names, dir / "ws", ColmapOptions{});
   EXPECT_TRUE(result.widened) << "too few registered from neighbours, so every pair is matched";
-  EXPECT_EQ(result.retries, 2) << "the blank image never registers, so both looser mappings run";
+  EXPECT_EQ(result.retries, 4) << "the blank image never registers, so every looser mapping runs, "
+                                  "on the first matches and after guided matching";
   EXPECT_GE(result.registered, result.first_registered);
   EXPECT_EQ(result.registered, 8);
   for (const auto& [id, image] : result.model.images) EXPECT_NE(image.name, "blank image.png");
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "features.db"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "database_retry.db"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "sparse_looser2"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "sparse_retry2"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "sparse_all_pairs"));
 
   ColmapOptions never;
   never.retry_below = 0;
   EXPECT_EQ(run_colmap(dir / "images", names, dir / "ws", never).retries, 0);
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "database_retry.db"));  // a re-run starts over
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "sparse_retry1"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "sparse_looser1"));
 }
 
 // A COLMAP that crashes or hangs, stood in for by a script in the binary's place.
