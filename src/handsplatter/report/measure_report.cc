@@ -54,7 +54,7 @@ void angles_section(std::ostringstream& out, const json& result) {
   const std::string method = text_of(result, "default_method");
   if (!method.empty()) {
     out << "<p>Method <code>" << html_escape(method) << "</code>. " << definition_sentence(method)
-        << " Every method's angles are in <code>angles_all.csv</code>.</p>\n";
+        << " The other methods this run could compute are in <code>angles_all.csv</code> (those that read the splat cloud only when it was made).</p>\n";
   }
   if (!result.contains("angles") || !result["angles"].is_array()) return;
   int measured = 0, total = 0;
