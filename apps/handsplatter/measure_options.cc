@@ -20,8 +20,8 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
   cmd.add_option("--transforms", a.transforms, "Use the poses of this nerfstudio transforms.json")
       ->group(poses)->check(CLI::ExistingFile);
   cmd.add_option("--matcher", a.matcher,
-                 "COLMAP matching: auto (each photo with its neighbours in file order, every pair "
-                 "when too few register), sequential (neighbours only), exhaustive (every pair)")
+                 "COLMAP matching: auto (each photo with its neighbours in file order; every pair "
+                 "when the retries still register too few), sequential (neighbours only), exhaustive (every pair)")
       ->group(poses)->check(CLI::IsMember({"auto", "exhaustive", "sequential"}))->capture_default_str();
   cmd.add_option("--sfm-neighbours", o.colmap.neighbours,
                  "Photos on either side of each photo (file order, wrapping round) that COLMAP matches")
