@@ -44,6 +44,7 @@ void MeasureOptions::check() const {
 }
 
 bool MeasureOptions::needs_cloud() const {
+  // The results compute the hand fit beside the chosen method, so its cloud term counts too.
   return splats || splat_ply || method_needs_cloud(triangulation, refinement, joints) ||
          joints.handfit.use_cloud;
 }

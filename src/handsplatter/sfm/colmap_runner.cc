@@ -31,11 +31,12 @@ void ColmapOptions::check() const {
 
 namespace fs = std::filesystem;
 
-std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours) {
+std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours, bool wrap) {
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {
     for (int j = i + 1; j < n; ++j) {
-      if (std::min(j - i, n - (j - i)) <= neighbours) pairs.emplace_back(i, j);
+      const int apart = wrap ? std::min(j - i, n - (j - i)) : j - i;
+      if (apart <= neighbours) pairs.emplace_back(i, j);
     }
   }
   return pairs;
@@ -128,6 +129,14 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   const bool listable = std::none_of(image_names.begin(), image_names.end(), [](const std::string& name) {
     return name.find_first_of(" \t\r\n") != std::string::npos;
   });
+  // COLMAP's sequential matcher pairs each image with the next `neighbours`, without wrapping.
+  const auto pairs = neighbour_pairs(n, options.neighbours, listable);
+  const auto pairs_file = workspace / "pairs.txt";
+  if (listable) {
+    std::ofstream out(pairs_file);
+    for (const auto& [i, j] : pairs) out << image_names[i] << ' ' << image_names[j] << '\n';
+    if (!out) throw Error("cannot write the image pair list", pairs_file.string());
+  }
   auto match = [&](const fs::path& db, bool all_pairs, bool guided) {
     std::vector<std::string> args = {"--database_path", db.string(), "--SiftMatching.use_gpu", "0",
                                      "--SiftMatching.num_threads", threads};
@@ -135,13 +144,6 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     if (all_pairs) {
       colmap.step("exhaustive_matcher", args);
     } else if (listable) {
-      const auto pairs_file = workspace / "pairs.txt";
-      std::ofstream out(pairs_file);
-      for (const auto& [i, j] : neighbour_pairs(n, options.neighbours)) {
-        out << image_names[i] << ' ' << image_names[j] << '\n';
-      }
-      if (!out) throw Error("cannot write the image pair list", pairs_file.string());
-      out.close();
       args.insert(args.end(), {"--match_list_path", pairs_file.string(), "--match_type", "pairs"});
       colmap.step("matches_importer", args);
     } else {
@@ -184,7 +186,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   };
   keep_largest(sparse);
   result.first_registered = result.registered;
-  result.matched_pairs = all_first ? n * (n - 1) / 2 : static_cast<int>(neighbour_pairs(n, options.neighbours).size());
+  result.matched_pairs = all_first ? n * (n - 1) / 2 : static_cast<int>(pairs.size());
   auto too_few = [&] { return result.registered < options.retry_below * result.total; };
   auto report = [&](const std::string& next) {
     log_warning("COLMAP registered " + std::to_string(result.registered) + " of " +
@@ -199,13 +201,16 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     ++result.retries;
     keep_largest(models);
   }
+  bool retry_database_made = false;
+  auto guided_match = [&](bool all_pairs) {
+    if (!retry_database_made) fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
+    retry_database_made = true;
+    match(retry_database, all_pairs, true);
+  };
   for (std::size_t k = 0; k < options.retries.size() && too_few(); ++k) {
     report("mapping again with looser registration (" + std::to_string(options.retries[k].min_inliers) +
            " inliers)" + (k == 0 ? " after guided matching" : ""));
-    if (k == 0) {
-      fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
-      match(retry_database, all_first, true);
-    }
+    if (k == 0) guided_match(all_first);
     const fs::path models = workspace / ("sparse_retry" + std::to_string(k + 1));
     map(retry_database, models, &options.retries[k]);
     ++result.retries;
@@ -215,8 +220,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   // Last, as on a walk the pairs it adds see too little of each other to register a view.
   if (too_few() && options.matcher == ColmapMatcher::kAuto && n <= options.exhaustive_up_to) {
     report("matching every pair of photos");
-    if (options.retries.empty()) fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
-    match(retry_database, true, true);
+    guided_match(true);
     const fs::path models = workspace / "sparse_all_pairs";
     map(retry_database, models, options.retries.empty() ? nullptr : &options.retries.back());
     result.widened = true;

@@ -77,13 +77,14 @@ struct SfmResult {
   int total = 0;
   int retries = 0;            // looser mappings that ran (a model is kept only when larger)
   int first_registered = 0;   // what the first mapping registered
-  int matched_pairs = 0;      // image pairs matched before any retry
+  int matched_pairs = 0;      // image pairs matched (every pair once `widened`)
   bool widened = false;       // kAuto matched every pair after the neighbours and retries registered too few
 };
 
 // The image pairs (i < j, indices into the images in file order) each within `neighbours` of
-// the other around the circle of `n`: every pair once, all of them when 2 * neighbours >= n - 1.
-std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours);
+// the other, around the circle of `n` when `wrap`: every pair once, all of them when
+// 2 * neighbours >= n - 1 (wrapping) or neighbours >= n - 1.
+std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours, bool wrap = true);
 
 // `image_names` are file names inside `image_folder`. Throws hs::Error when COLMAP is missing,
 // a step fails or runs past `step_timeout_s`, or no model is produced.

@@ -66,6 +66,10 @@ TEST(ColmapRunner, NeighbourPairsWrapRoundAndNeverRepeat) {
   EXPECT_EQ(neighbour_pairs(9, 4).size(), 36u) << "every pair, once";
   EXPECT_EQ(neighbour_pairs(9, 40).size(), 36u);
   EXPECT_EQ(neighbour_pairs(2, 1), (std::vector<std::pair<int, int>>{{0, 1}}));
+  // Without wrapping (COLMAP's sequential matcher): the first and last images lose their pairs
+  // across the ends.
+  EXPECT_EQ(neighbour_pairs(24, 5, false).size(), 24u * 5 - 15);
+  EXPECT_EQ(neighbour_pairs(9, 8, false).size(), 36u);
 }
 
 TEST(ColmapRunner, MissingBinaryAndTooFewImagesAreClearErrors) {
@@ -97,7 +101,7 @@ TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
   names.push_back("blank image.png");  // a space: COLMAP's pair list cannot name it
   write_image(dir / "images" / names.back(), cv::Mat(first.size(), CV_8UC3, cv::Scalar(90, 90, 90)));
   const SfmResult result = run_colmap(dir / "images", names, dir / "ws", ColmapOptions{});
-  EXPECT_TRUE(result.widened) << "too few registered from neighbours, so every pair is matched";
+  EXPECT_TRUE(result.widened) << "still too few after every retry, so every pair is matched";
   EXPECT_EQ(result.retries, 4) << "the blank image never registers, so every looser mapping runs, "
                                   "on the first matches and after guided matching";
   EXPECT_GE(result.registered, result.first_registered);
