@@ -1,5 +1,5 @@
-// `handsplatter measure PHOTOS_DIR --out OUT`: joint angles of one hand from its photos
-// (pipeline/measure.h). Every parameter of every stage is an option here.
+// `handsplatter measure PHOTOS_DIR|VIDEO --out OUT`: joint angles of one hand from its photos
+// or a video sweep (pipeline/measure.h). Every parameter of every stage is an option here.
 #include <cstdio>
 #include <string>
 
@@ -15,9 +15,11 @@ void register_measure(CLI::App& app) {
   auto* cmd = app.add_subcommand(
       "measure",
       "Measure the joint angles of one hand from its photos (15-30 views along a 180 degree arc, "
-      "palmar to dorsal, the hand resting ulnar side down).");
+      "palmar to dorsal, the hand resting ulnar side down), or from a video filmed along that arc.");
   auto args = std::make_shared<MeasureArgs>();
-  cmd->add_option("photos", args->photos, "Folder of photos of one hand (never written to)")
+  cmd->add_option("photos", args->photos,
+                  "Folder of photos of one hand, or a video file (.mp4 .mov .m4v .mkv .webm .avi) "
+                  "sweeping round it; never written to")
       ->required();
   cmd->add_option("--out,-o", args->out,
                   "Workspace folder: stages, angles.csv, angles_all.csv, result.json, report.html, PLYs. "

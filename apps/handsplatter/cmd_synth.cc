@@ -33,7 +33,7 @@ void parse_size(const std::string& text, CaptureOptions& options) {
 // The options a single capture and a cohort share.
 void add_render_options(CLI::App* cmd, SynthArgs& args) {
   cmd->add_option("--out", args.out, "Output folder (must not exist, or be empty)")->required();
-  cmd->add_option("--views", args.options.views, "Number of views along the arc")
+  cmd->add_option("--views", args.options.views, "Number of views along the arc (photos)")
       ->capture_default_str();
   cmd->add_option("--size", args.size, "Image size WxH")->capture_default_str();
   cmd->add_option("--seed", args.options.seed, "Seed of the subject (anatomy, pose spread, skin) and, unless --capture-seed, of the capture: everything is deterministic for it")
@@ -52,6 +52,27 @@ void add_render_options(CLI::App* cmd, SynthArgs& args) {
                   "tremor (a live hand drifting and jittering), setting (tables, clutter, sleeve, "
                   "window or ceiling light)")
       ->capture_default_str();
+  cmd->add_option("--video", args.options.video,
+                  "Film a continuous sweep instead of taking photos: a file name (.mp4, .mov, "
+                  ".mkv) written in --out beside truth/, H.264 by ffmpeg; the truth is per frame");
+  SweepOptions& sweep = args.options.sweep;
+  cmd->add_option("--video-seconds", sweep.seconds, "Length of the sweep")
+      ->check(CLI::Range(1.0, 120.0))->capture_default_str();
+  cmd->add_option("--video-fps", sweep.fps, "Frames a second")->check(CLI::Range(2.0, 120.0))
+      ->capture_default_str();
+  cmd->add_option("--video-shutter", sweep.shutter_s,
+                  "Exposure of a frame in seconds: its motion blur (0: none)")
+      ->check(CLI::Range(0.0, 0.5))->capture_default_str();
+  cmd->add_option("--video-readout", sweep.readout_s,
+                  "Rolling shutter: seconds from the top row to the bottom row (0: global shutter)")
+      ->check(CLI::Range(0.0, 0.5))->capture_default_str();
+  cmd->add_option("--video-shake", sweep.shake_deg,
+                  "The holder's hand shake: peak turn of the phone in degrees")
+      ->check(CLI::Range(0.0, 5.0))->capture_default_str();
+  cmd->add_option("--video-rotation", sweep.rotation_deg,
+                  "Rotation tag of the file (0, 90, 180, 270), over frames stored turned the other "
+                  "way, as a phone filming upright writes them")
+      ->check(CLI::IsMember({0, 90, 180, 270}))->capture_default_str();
   cmd->add_option("--capture-seed", args.options.capture_seed,
                   "Seed of the capture (camera path, camera, light, setting, tremor, noise); "
                   "default: the subject's --seed. The same --seed with another --capture-seed "

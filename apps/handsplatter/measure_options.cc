@@ -14,6 +14,20 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
   cmd.add_option("--max-size", o.max_size, "Long side of the working images, px")
       ->capture_default_str();
 
+  auto* video = "Video (when the input is a video file)";
+  cmd.add_option("--video-frames", o.video.frames,
+                 "Frames to take, spread over the sweep, each the sharpest of its stretch with the hand in view")
+      ->group(video)->check(CLI::Range(3, 200))->capture_default_str();
+  cmd.add_option("--video-min-frames", o.video.min_frames,
+                 "Fewest usable frames (sharp, the hand in view) to go on with")
+      ->group(video)->check(CLI::Range(3, 200))->capture_default_str();
+  cmd.add_option("--video-max-blur", o.video.max_blur,
+                 "Never take a frame whose hand is blurrier than this (0 sharp .. 1, Crete-Roffet's measure)")
+      ->group(video)->check(CLI::Range(0.01, 1.0))->capture_default_str();
+  cmd.add_option("--video-max-absent", o.video.max_hand_absent,
+                 "Refuse a video in which the hand is out of view for more than this share of its length")
+      ->group(video)->check(CLI::Range(0.0, 1.0))->capture_default_str();
+
   auto* poses = "Camera poses";
   cmd.add_option("--colmap", a.colmap, "Use this COLMAP sparse model instead of running COLMAP")
       ->group(poses)->check(CLI::ExistingDirectory);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <numbers>
 
 #include "handsplatter/hands/palm_decode.h"
@@ -89,6 +90,48 @@ std::vector<std::size_t> associate_rects(const std::vector<NormalizedRect>& rect
     kept.push_back(i);
   }
   return kept;
+}
+
+NormalizedRect rect_from_landmarks(const std::array<Eigen::Vector2d, 21>& px, int width,
+                                          int height) {
+  constexpr std::array<int, 12> kSubset = {0, 1, 2, 3, 5, 6, 9, 10, 13, 14, 17, 18};
+  const Eigen::Vector2d wrist = px[0];
+  const Eigen::Vector2d top = ((px[5] + px[13]) / 2 + px[9]) / 2;
+  // Target angle 90 degrees: the wrist -> fingers vector points up in the crop.
+  const double rotation = normalize_radians(static_cast<float>(
+      std::numbers::pi / 2 - std::atan2(-(top.y() - wrist.y()), top.x() - wrist.x())));
+  double min_x = std::numeric_limits<double>::max(), max_x = -min_x;
+  double min_y = min_x, max_y = -min_x;
+  for (int i : kSubset) {
+    min_x = std::min(min_x, px[i].x());
+    max_x = std::max(max_x, px[i].x());
+    min_y = std::min(min_y, px[i].y());
+    max_y = std::max(max_y, px[i].y());
+  }
+  const Eigen::Vector2d centre((min_x + max_x) / 2, (min_y + max_y) / 2);
+  // Bounds in the rect's own rotated frame.
+  const double c = std::cos(-rotation), s = std::sin(-rotation);
+  double lo_x = std::numeric_limits<double>::max(), hi_x = -lo_x, lo_y = lo_x, hi_y = -lo_x;
+  for (int i : kSubset) {
+    const Eigen::Vector2d d = px[i] - centre;
+    const double x = d.x() * c - d.y() * s;
+    const double y = d.x() * s + d.y() * c;
+    lo_x = std::min(lo_x, x);
+    hi_x = std::max(hi_x, x);
+    lo_y = std::min(lo_y, y);
+    hi_y = std::max(hi_y, y);
+  }
+  const double mid_x = (lo_x + hi_x) / 2, mid_y = (lo_y + hi_y) / 2;
+  NormalizedRect rect;
+  rect.x_center = static_cast<float>(
+      (mid_x * std::cos(rotation) - mid_y * std::sin(rotation) + centre.x()) / width);
+  rect.y_center = static_cast<float>(
+      (mid_x * std::sin(rotation) + mid_y * std::cos(rotation) + centre.y()) / height);
+  rect.width = static_cast<float>((hi_x - lo_x) / width);
+  rect.height = static_cast<float>((hi_y - lo_y) / height);
+  rect.rotation = static_cast<float>(rotation);
+  return transform_rect(rect, RectTransform{2.0f, 2.0f, 0.f, -0.1f, true}, width,
+                               height);
 }
 
 }  // namespace hs::hands

@@ -7,6 +7,8 @@
 // AssociationNormRectCalculator then drops rects that overlap a later one.
 #pragma once
 
+#include <Eigen/Core>
+#include <array>
 #include <cstddef>
 #include <vector>
 
@@ -60,5 +62,13 @@ std::vector<std::size_t> associate_rects(const std::vector<NormalizedRect>& rect
 
 // Axis-aligned intersection over union of two rects' unrotated boxes.
 float rect_iou(const NormalizedRect& a, const NormalizedRect& b);
+
+// MediaPipe's tracking crop for the next video frame (hand_landmark_landmarks_to_roi.pbtxt):
+// HandLandmarksToRectCalculator over the palm and proximal landmarks (0-3, 5, 6, 9, 10, 13, 14,
+// 17, 18, the subset the tracking graph of the 2023 solution splits off), rotated so that wrist ->
+// the mean of the index, middle and ring MCPs points up, then RectTransformationCalculator with
+// scale 2.0 x 2.0, shift_y -0.1, square_long.
+NormalizedRect rect_from_landmarks(const std::array<Eigen::Vector2d, 21>& pixels, int width,
+                                   int height);
 
 }  // namespace hs::hands

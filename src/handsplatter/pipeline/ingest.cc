@@ -16,7 +16,7 @@ std::vector<std::filesystem::path> candidate_photos(const std::filesystem::path&
   std::error_code ec;
   if (!std::filesystem::exists(folder, ec)) throw Error("photo folder not found", folder.string());
   if (!std::filesystem::is_directory(folder, ec)) {
-    throw Error("not a folder (give the folder that holds the photos)", folder.string());
+    throw Error("not a folder of photos, nor a video (.mp4, .mov, .m4v, .mkv, .webm, .avi)", folder.string());
   }
   std::vector<std::filesystem::path> files;
   for (const auto& entry : std::filesystem::directory_iterator(folder, ec)) {

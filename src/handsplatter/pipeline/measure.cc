@@ -17,6 +17,7 @@
 #include "handsplatter/io/splat_ply.h"
 #include "handsplatter/pipeline/angle_rows.h"
 #include "handsplatter/pipeline/ingest.h"
+#include "handsplatter/video/video_file.h"
 #include "handsplatter/pipeline/joint_inputs.h"
 #include "handsplatter/pipeline/registered_views.h"
 #include "handsplatter/pipeline/report_figures.h"
@@ -32,6 +33,7 @@ void MeasureOptions::check() const {
   }
   if (min_registered < 3) throw UsageError("at least 3 registered views are needed", "--min-views");
   landmarker.check();
+  video.check();
   colmap.check();
   grabcut.check();
   carve.check();
@@ -53,6 +55,13 @@ namespace {
 
 using nlohmann::json;
 
+// A video file rather than a folder of photos. A file that is neither is the folder reader's
+// error to report (ingest.h: "not a folder").
+bool is_video_input(const std::filesystem::path& input) {
+  std::error_code ec;
+  return std::filesystem::is_regular_file(input, ec) && has_video_extension(input);
+}
+
 json path_digest(const std::optional<std::filesystem::path>& path) {
   if (!path) return nullptr;
   std::error_code ec;
@@ -71,7 +80,7 @@ json path_digest(const std::optional<std::filesystem::path>& path) {
 
 std::vector<StageParameters> stage_parameters(const MeasureOptions& o) {
   // A file the user brings counts by its content: a replaced masks folder re-runs the masks.
-  return {{"images", {{"max_size", o.max_size}}},
+  return {{"images", {{"max_size", o.max_size}, {"video", o.video}}},
           {"poses",
            {{"colmap_model", path_digest(o.colmap_model)},
             {"transforms", path_digest(o.transforms)},
@@ -114,6 +123,7 @@ double seconds_since(Clock::time_point start) {
 struct RunState {
   Workspace workspace;
   IngestedPhotos photos;
+  std::optional<TakenFrames> video;     // when the input is a video: the frames taken
   JointInputs joint;                    // registered views, landmarks, masks, hand cloud
   std::vector<cv::Mat> images;          // undistorted RGB, one per registered view
   SplatCloud splats;
@@ -160,20 +170,32 @@ void skip_stage(RunState& s, const std::string& name, const std::string& why) {
 
 // ---- images -------------------------------------------------------------------------------
 void stage_images(RunState& s, const std::filesystem::path& photos, const MeasureOptions& o) {
+  const bool video = is_video_input(photos);
   const bool reused = run_stage(s, "images", [&](const std::filesystem::path& dir) -> json {
-    s.photos = ingest_photos(photos, dir, o.max_size);
-    return {{"names", s.photos.names}, {"width", s.photos.width}, {"height", s.photos.height},
-            {"skipped", s.photos.skipped}};
+    if (!video) {
+      s.photos = ingest_photos(photos, dir, o.max_size);
+      return {{"names", s.photos.names}, {"width", s.photos.width}, {"height", s.photos.height},
+              {"skipped", s.photos.skipped}};
+    }
+    const TakenFrames taken = take_frames(photos, dir, o.max_size, o.video);
+    std::vector<std::string> names;
+    for (const TakenFrame& f : taken.frames) names.push_back(f.name);
+    return {{"names", names}, {"width", taken.width}, {"height", taken.height},
+            {"skipped", json::array()}, {"video", taken}};
   });
-  if (reused) {
-    const json& summary = s.stages["images"];
+  const json& summary = s.stages["images"];
+  if (reused || video) {
     s.photos.names = summary["names"].get<std::vector<std::string>>();
     s.photos.width = summary["width"];
     s.photos.height = summary["height"];
     s.photos.skipped = summary["skipped"].get<std::vector<std::string>>();
   }
-  log_info("images: " + std::to_string(s.photos.names.size()) + " photos at " +
-           std::to_string(s.photos.width) + "x" + std::to_string(s.photos.height));
+  if (video) {
+    s.video = summary.at("video").get<TakenFrames>();
+    s.photos.sources.assign(s.photos.names.size(), photos);
+  }
+  log_info("images: " + std::to_string(s.photos.names.size()) + (video ? " frames" : " photos") +
+           " at " + std::to_string(s.photos.width) + "x" + std::to_string(s.photos.height));
 }
 
 // ---- poses --------------------------------------------------------------------------------
@@ -238,7 +260,7 @@ int recover_by_projection(RunState& s, ViewLandmarkFinder& finder, const Measure
       else projected[l] = *pixel;
     }
     if (!complete) continue;
-    const auto rect = rect_from_landmarks(projected, s.images[v].cols, s.images[v].rows);
+    const auto rect = hands::rect_from_landmarks(projected, s.images[v].cols, s.images[v].rows);
     ViewLandmarks result = finder.run_on_rect(s.images[v], rect, LandmarkSource::kFromProjection,
                                               o.recovery.min_presence);
     if (result.found()) {
@@ -445,6 +467,7 @@ Handedness decide_handedness(const RunState& s, const MeasureOptions& o) {
 // The photo folder's name, or its parent's when it is called "images" (SUBJECT/images, the
 // layout COLMAP and nerfstudio use), so that a subject is not called "images".
 std::string default_subject(const std::filesystem::path& photos) {
+  if (is_video_input(photos)) return photos.stem().string();
   const std::string name = photos.filename().string();
   if (name == "images" && photos.has_parent_path() && !photos.parent_path().filename().empty()) {
     return photos.parent_path().filename().string();
@@ -557,8 +580,12 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   }
   RunState s(out_abs);
   std::vector<std::filesystem::path> candidates;
-  for (const auto& p : candidate_photos(photos_abs)) {
-    if (has_image_extension(p)) candidates.push_back(p);
+  if (is_video_input(photos_abs)) {
+    candidates.push_back(photos_abs);
+  } else {
+    for (const auto& p : candidate_photos(photos_abs)) {
+      if (has_image_extension(p)) candidates.push_back(p);
+    }
   }
   s.keys = stage_keys(options, files_digest(candidates));
   auto timed = [&](const char* name, auto&& stage) {
@@ -583,6 +610,7 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   s.timings["joints_and_angles"] = seconds_since(start);
   result["photos"] = photos_abs.string();
   result["skipped_photos"] = s.photos.skipped;
+  if (s.video) result["video"] = *s.video;
   result["stages"] = s.stages;
   result["timings_s"] = s.timings;
   result["stages_reused"] = s.reused;

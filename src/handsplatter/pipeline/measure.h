@@ -1,7 +1,8 @@
 // `handsplatter measure`: photos of one hand to its joint angles (paper, Methods A-D), as
 // resumable stages in a workspace (pipeline/workspace.h):
 //
-//   images     the photos, EXIF applied, capped in size (ingest.h)
+//   images     the photos, EXIF applied, capped in size (ingest.h); or, given a video, the
+//              frames taken from it (video/frames.h)
 //   poses      COLMAP, or the user's --colmap / --transforms; undistorted PINHOLE views
 //   landmarks  MediaPipe per view, missed views recovered from neighbours and by projection
 //   masks      GrabCut from each view's landmarks, or the user's --masks
@@ -30,6 +31,7 @@
 #include "handsplatter/segment/landmark_grabcut.h"
 #include "handsplatter/sfm/colmap_runner.h"
 #include "handsplatter/splat/trainer.h"
+#include "handsplatter/video/frames.h"
 
 namespace hs {
 
@@ -37,6 +39,7 @@ struct MeasureOptions {
   std::string subject;                 // default: the photo folder's name
   std::optional<Handedness> hand;      // default: MediaPipe's majority vote
   int max_size = 1280;                 // long side of the working images
+  VideoOptions video;                  // which frames a video gives (read only for a video)
   // Poses.
   std::optional<std::filesystem::path> colmap_model;
   std::optional<std::filesystem::path> transforms;
@@ -70,7 +73,7 @@ struct MeasureOptions {
   void check() const;
   bool needs_cloud() const;
 };
-HS_DESCRIBE(MeasureOptions, subject, hand, max_size, colmap_model, transforms, colmap, min_registered,
+HS_DESCRIBE(MeasureOptions, subject, hand, max_size, video, colmap_model, transforms, colmap, min_registered,
             landmarker, recover, recovery, masks, grabcut, splats, splat_ply, train, train_size, carve,
             joints, triangulation, refinement, definition)
 
@@ -94,7 +97,8 @@ struct StageKey {
 };
 std::vector<StageKey> stage_keys(const MeasureOptions& options, const std::string& photos_digest);
 
-// Runs (or resumes) the whole measurement; returns result.json's content.
+// Runs (or resumes) the whole measurement of a folder of photos or a video file (video_file.h's
+// extensions); returns result.json's content.
 nlohmann::json run_measure(const std::filesystem::path& photos, const std::filesystem::path& out,
                            const MeasureOptions& options);
 

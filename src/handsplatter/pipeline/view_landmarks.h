@@ -36,14 +36,6 @@ struct ViewLandmarks {
   std::array<Eigen::Vector2d, 21> pixels(int width, int height) const;
 };
 
-// MediaPipe's tracking crop for the next video frame (hand_landmark_landmarks_to_roi.pbtxt):
-// HandLandmarksToRectCalculator over the palm and proximal landmarks (0-3, 5, 6, 9, 10, 13, 14,
-// 17, 18, the subset the tracking graph of the 2023 solution splits off), rotated so that wrist ->
-// the mean of the index, middle and ring MCPs points up, then RectTransformationCalculator with
-// scale 2.0 x 2.0, shift_y -0.1, square_long.
-hands::NormalizedRect rect_from_landmarks(const std::array<Eigen::Vector2d, 21>& pixels,
-                                          int width, int height);
-
 struct RecoveryOptions {
   int max_neighbour_distance = 2;  // try found views up to this many positions away
   float min_presence = 0.5f;

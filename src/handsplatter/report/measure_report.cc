@@ -6,6 +6,7 @@
 #include <vector>
 
 #include "handsplatter/report/html.h"
+#include "handsplatter/video/frames.h"
 
 namespace hs {
 namespace {
@@ -91,6 +92,49 @@ void angles_section(std::ostringstream& out, const json& result) {
       << (intervals ? "<th>95% interval</th>" : "")
       << "<th>views</th><th>quality control</th></tr>\n"
       << rows.str() << "</table>\n";
+}
+
+// Which frames of the video were measured, on its timeline: a tick per frame taken, red where
+// the hand was out of view.
+void video_section(std::ostringstream& out, const json& result) {
+  if (!result.contains("video")) return;
+  const TakenFrames v = result["video"].get<TakenFrames>();
+  out << "<h2>The video</h2>\n<p>" << html_escape(text_of(result, "photos")) << ": "
+      << fixed(v.duration_s, 1) << " s, " << v.total_frames << " frames at " << fixed(v.fps, 1)
+      << " frames a second" << (v.rotation_deg ? ", turned " + std::to_string(v.rotation_deg) + "&deg; by its tag" : "")
+      << "; " << v.frames.size() << " frames taken, spread over the sweep, each the sharpest of "
+      << "its stretch with the hand in view (blur 0 sharp .. 1; the hand's median over the video "
+      << fixed(v.median_blur, 2) << ").</p>\n";
+  constexpr double kWidth = 640, kHeight = 40;
+  const double span = std::max(v.duration_s, 1e-6);
+  out << "<svg width=\"" << kWidth << "\" height=\"" << kHeight + 16
+      << "\" role=\"img\" aria-label=\"timeline of the frames taken\">\n"
+      << "<rect x=\"0\" y=\"10\" width=\"" << kWidth << "\" height=\"" << kHeight - 20
+      << "\" fill=\"#eee\"/>\n";
+  for (const auto& [from, to] : v.hand_absent) {
+    out << "<rect x=\"" << fixed(kWidth * from / span, 1) << "\" y=\"10\" width=\""
+        << fixed(kWidth * (to - from) / span, 1) << "\" height=\"" << kHeight - 20
+        << "\" fill=\"#e66\"><title>no hand " << fixed(from, 1) << "-" << fixed(to, 1) << " s</title></rect>\n";
+  }
+  for (const TakenFrame& f : v.frames) {
+    const double x = kWidth * f.time_s / span;
+    out << "<line x1=\"" << fixed(x, 1) << "\" x2=\"" << fixed(x, 1) << "\" y1=\"4\" y2=\""
+        << kHeight - 4 << "\" stroke=\"#06c\" stroke-width=\"2\"><title>" << html_escape(f.name) << ", "
+        << fixed(f.time_s, 2) << " s, blur " << fixed(f.blur, 2) << "</title></line>\n";
+  }
+  out << "<text x=\"0\" y=\"" << kHeight + 12 << "\" font-size=\"11\">0 s</text><text x=\""
+      << kWidth - 40 << "\" y=\"" << kHeight + 12 << "\" font-size=\"11\">" << fixed(v.duration_s, 1)
+      << " s</text>\n</svg>\n";
+  if (!v.hand_absent.empty()) {
+    out << "<p class=\"note\">Red: stretches in which the hand was not found; no frame was taken there.</p>\n";
+  }
+  out << "<details><summary>The " << v.frames.size() << " frames taken</summary>\n<table>\n"
+      << "<tr><th>frame</th><th>time (s)</th><th>blur</th></tr>\n";
+  for (const TakenFrame& f : v.frames) {
+    out << "<tr><td>" << html_escape(f.name) << "</td><td class=\"num\">" << fixed(f.time_s, 2)
+        << "</td><td class=\"num\">" << fixed(f.blur, 2) << "</td></tr>\n";
+  }
+  out << "</table>\n</details>\n";
 }
 
 void views_section(std::ostringstream& out, const json& result) {
@@ -197,6 +241,7 @@ std::string measure_report_html(const json& result, const std::vector<ReportFigu
   }
   angles_section(out, result);
   figures_section(out, figures);
+  video_section(out, result);
   views_section(out, result);
   run_section(out, result);
   out << "<p class=\"note\">Made by HandSplatter from photos alone. A research tool: check the "

@@ -4,7 +4,7 @@ find_package(exiv2 REQUIRED)
 
 hs_library(synth
   SOURCES hand_asset.cc rig.cc pose.cc subdivision.cc noise.cc scene.cc forearm.cc materials.cc renderer.cc
-          capture.cc anatomy.cc realism.cc photo_file.cc json_object.cc
+          capture.cc anatomy.cc realism.cc photo_file.cc json_object.cc sweep.cc
   DEPS hs::core hs::io hs::goniometry TinyGLTF::TinyGLTF embree exiv2lib nlohmann_json::nlohmann_json)
 
 hs_test(synth SOURCES rig_test.cc subdivision_test.cc pose_test.cc capture_test.cc anatomy_test.cc

@@ -14,6 +14,7 @@
 #include "handsplatter/core/image.h"
 #include "handsplatter/core/log.h"
 #include "handsplatter/core/progress.h"
+#include "handsplatter/core/subprocess.h"
 #include "handsplatter/io/colmap_model.h"
 #include "handsplatter/io/mesh_ply.h"
 #include "handsplatter/synth/materials.h"
@@ -105,6 +106,50 @@ Eigen::Isometry3d drift_motion(const ViewConditions& v, const Eigen::Vector3d& c
   return m;
 }
 
+std::string frame_name(int i) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "frame_%05d.png", i);
+  return buf;
+}
+
+json rigid_json(const Rigid3& r) {
+  const Eigen::Vector4d q = quat_to_wxyz(r.rotation);
+  return {{"q", {q[0], q[1], q[2], q[3]}}, {"t", vec(r.translation)}};
+}
+
+// The frames (frame_00000.png ...) as H.264 in an ordinary phone-like file; a rotation tag is
+// written the way phones do, over frames stored turned the other way.
+void encode_video(const fs::path& frames, const SweepOptions& sweep, const fs::path& out,
+                  const fs::path& log) {
+  if (!find_executable("ffmpeg")) {
+    throw Error("ffmpeg is not on PATH: install Debian's ffmpeg package (scripts/setup.sh does)",
+                out.string());
+  }
+  const fs::path raw = sweep.rotation_deg == 0 ? out : out.parent_path() / (".raw" + out.extension().string());
+  std::vector<std::string> argv = {"ffmpeg", "-nostdin", "-loglevel", "error", "-y", "-framerate",
+                                   std::to_string(sweep.fps), "-i", (frames / "frame_%05d.png").string()};
+  // Stored turned against the tag: a 90 tag (shown turned a quarter clockwise) over frames
+  // turned a quarter anticlockwise.
+  if (sweep.rotation_deg == 90) argv.insert(argv.end(), {"-vf", "transpose=2"});
+  if (sweep.rotation_deg == 180) argv.insert(argv.end(), {"-vf", "hflip,vflip"});
+  if (sweep.rotation_deg == 270) argv.insert(argv.end(), {"-vf", "transpose=1"});
+  argv.insert(argv.end(), {"-c:v", "libx264", "-preset", "medium", "-crf", "20", "-pix_fmt", "yuv420p",
+                           raw.string()});
+  auto run = [&](const std::vector<std::string>& args) {
+    const ProcessResult r = run_process(args, log);
+    if (r.exit_code != 0) {
+      throw Error("ffmpeg failed (exit " + std::to_string(r.exit_code) + "): " + tail_of_file(log, 5),
+                  out.string());
+    }
+  };
+  run(argv);
+  if (raw != out) {
+    run({"ffmpeg", "-nostdin", "-loglevel", "error", "-y", "-i", raw.string(), "-c", "copy",
+         "-metadata:s:v:0", "rotate=" + std::to_string(sweep.rotation_deg), out.string()});
+    fs::remove(raw);
+  }
+}
+
 // 35 mm-equivalent over true focal length of a phone's main camera (a 1/1.7" class sensor).
 constexpr double kPhoneCropFactor = 5.6;
 
@@ -135,6 +180,16 @@ int rig_joint_of_landmark(int landmark) {
 
 void CaptureOptions::validate() const {
   if (views < 1 || views > 200) throw UsageError("--views must be 1..200", "--views");
+  if (!video.empty()) {
+    sweep.check();
+    const fs::path file(video);
+    const std::string ext = file.extension().string();
+    if (file.has_parent_path() || (ext != ".mp4" && ext != ".mov" && ext != ".mkv")) {
+      throw UsageError("the video is a file name ending .mp4, .mov or .mkv (it is written in the "
+                       "output folder), not '" + video + "'",
+                       "--video");
+    }
+  }
   if (width < 16 || height < 16 || width > 8192 || height > 8192) {
     throw UsageError("--size must be between 16x16 and 8192x8192", "--size");
   }
@@ -181,8 +236,10 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
   const JointAngles requested = resolve_pose(o, rig, isolated);
   check_pose(requested, "--pose " + o.pose);
 
+  const bool video = !o.video.empty();
   ArcOptions arc;
-  arc.views = o.views;
+  // A video's conditions are drawn once a second and joined smoothly (synth/sweep.h).
+  arc.views = video ? sweep_keyframes(o.sweep) : o.views;
   arc.width = o.width;
   arc.height = o.height;
   const CaptureConditions conditions =
@@ -193,22 +250,37 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
   // The truth is what the posed skeleton measures, not what was asked for.
   const JointAngles truth = rig.measure(rig.pose(requested));
 
-  const std::vector<View> views = make_arc_views(scene, conditions.arc, mix_hash(capture_seed + 7));
+  // Photos: the arc's views with their conditions. A video: the sweep's frames.
+  std::vector<View> views;
+  std::vector<ViewConditions> view_conditions;
+  std::vector<SweepFrame> frames;
+  if (video) {
+    frames = make_sweep(scene, conditions, o.sweep, mix_hash(capture_seed + 7));
+    for (const SweepFrame& f : frames) {
+      views.push_back(f.view);
+      view_conditions.push_back(f.conditions);
+    }
+  } else {
+    views = make_arc_views(scene, conditions.arc, mix_hash(capture_seed + 7));
+    view_conditions = conditions.views;
+  }
   const Renderer still_renderer(scene);
 
   StagedFolder staged(dir);
-  const fs::path images = staged.path() / "images", truth_dir = staged.path() / "truth";
+  // A video's frames are lossless PNGs until ffmpeg encodes them.
+  const fs::path images = staged.path() / (video ? ".frames" : "images"), truth_dir = staged.path() / "truth";
   fs::create_directories(images);
   fs::create_directories(truth_dir / "masks");
 
   ColmapModel model;
   model.cameras[1] = views.front().camera;
-  json landmark_views = json::array(), view_poses = json::array();
-  const char* extension = conditions.jpeg ? ".jpg" : ".png";
+  json landmark_views = json::array(), view_poses = json::array(), frame_records = json::array();
+  const bool jpeg = conditions.jpeg && !video;
+  const char* extension = jpeg ? ".jpg" : ".png";
   Progress progress("rendering " + dir.filename().string(), views.size());
   for (int i = 0; i < static_cast<int>(views.size()); ++i) {
     const View& view = views[i];
-    const ViewConditions& vc = conditions.views[i];
+    const ViewConditions& vc = view_conditions[i];
     // A live hand is posed and placed anew for every view; a still one is the same scene.
     std::optional<HandScene> moved;
     std::optional<Renderer> moved_renderer;
@@ -233,9 +305,11 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
     ro.motion_blur_angle_deg = vc.motion_blur_angle_deg;
     ro.view_index = i;
     ro.seed = capture_seed;
+    if (video && o.sweep.readout_s > 0) ro.rolling_shutter = frames[i].rows;
     const RenderedView rendered = renderer.render(view, ro);
-    const std::string name = view_name(i, extension);
-    if (conditions.jpeg) {
+    const std::string name = video ? frame_name(i) : view_name(i, extension);
+    const std::string mask_name = video ? name : view_name(i);
+    if (jpeg) {
       PhotoExif exif;
       exif.make = conditions.camera_make;
       exif.model = conditions.camera_model;
@@ -246,7 +320,14 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
     } else {
       write_image(images / name, rendered.rgb);
     }
-    write_image(truth_dir / "masks" / view_name(i), rendered.mask);
+    write_image(truth_dir / "masks" / mask_name, rendered.mask);
+    if (video) {
+      frame_records.push_back({{"image", name}, {"time_s", frames[i].time_s},
+                               {"motion_blur_px", vc.motion_blur_px},
+                               {"motion_blur_angle_deg", vc.motion_blur_angle_deg},
+                               {"first_row_cam_from_world", rigid_json(frames[i].rows.first_row)},
+                               {"last_row_cam_from_world", rigid_json(frames[i].rows.last_row)}});
+    }
 
     ColmapImage image;
     image.camera_id = 1;
@@ -292,6 +373,16 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
     progress.update(i + 1);
   }
   progress.finish();
+  if (video) {
+    encode_video(images, o.sweep, staged.path() / o.video, truth_dir / "ffmpeg.log");
+    fs::remove_all(images);
+    write_json(truth_dir / "frames.json",
+               {{"video", o.video},
+                {"fps", o.sweep.fps},
+                {"note", "cameras are each frame's middle row; first/last_row are the rolling "
+                         "shutter's ends (w, x, y, z quaternion, translation)"},
+                {"frames", frame_records}});
+  }
   if (tremor) {
     write_json(truth_dir / "view_poses.json",
                {{"units", "mm, degrees"},
@@ -365,7 +456,14 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
   capture["hand"] = std::string(handedness_name(o.hand));
   capture["skin_tone"] = o.skin_tone;
   capture["subject_scale"] = o.subject_scale;
-  capture["views"] = o.views;
+  if (video) {
+    const SweepOptions& v = o.sweep;
+    capture["video"] = {{"file", o.video}, {"seconds", v.seconds}, {"fps", v.fps}, {"frames", v.frames()},
+                        {"shutter_s", v.shutter_s}, {"readout_s", v.readout_s},
+                        {"shake_deg", v.shake_deg}, {"rotation_deg", v.rotation_deg}};
+  } else {
+    capture["views"] = o.views;
+  }
   capture["width"] = o.width;
   capture["height"] = o.height;
   capture["samples_per_pixel"] = o.samples_per_axis * o.samples_per_axis;

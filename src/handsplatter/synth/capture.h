@@ -13,6 +13,12 @@
 //   DIR/truth/view_poses.json            with tremor: each view's own pose (angles, 21 points);
 //                                        the truth above is the mean pose
 //
+// A video capture (`video` set: a continuous sweep, synth/sweep.h) has DIR/NAME.mp4 (H.264 by
+// Debian's ffmpeg, with a rotation tag when asked) in place of images/, and its truth is per
+// frame: cameras, masks and landmarks named frame_00000.png ... by frame index, as `measure`
+// names the frames it takes from a video, and truth/frames.json (each frame's time, motion
+// blur and rolling-shutter poses).
+//
 // The folder is written under a temporary name beside DIR and renamed to DIR only when complete,
 // so an interrupted run never leaves a capture that looks whole. DIR must not exist (or be empty).
 // The 21 points are the rig's joints (wrist node, thumb CMC/MCP/IP/tip, finger MCP/PIP/DIP/tip);
@@ -28,6 +34,7 @@
 
 #include "handsplatter/synth/rig.h"
 #include "handsplatter/synth/scene.h"
+#include "handsplatter/synth/sweep.h"
 
 namespace hs {
 
@@ -51,6 +58,9 @@ struct CaptureOptions {
   double noise_sigma = 1.5;
   double blur_sigma_px = 0.0;
   int subdivision_levels = 2;
+  // A video file name (no folder: it is written in DIR) instead of photos: .mp4, .mov or .mkv.
+  std::string video;
+  SweepOptions sweep;
 
   // hs::UsageError naming the option when a value is out of range.
   void validate() const;

@@ -277,14 +277,30 @@ std::optional<RayHit> Renderer::first_hit(const Eigen::Vector3d& origin,
 RenderedView Renderer::render(const View& view, const RenderOptions& options) const {
   const Camera& camera = view.camera;
   const int w = camera.width, h = camera.height, n = options.samples_per_axis;
-  const Eigen::Matrix3d world_from_cam = view.cam_from_world.rotation.toRotationMatrix().transpose();
-  const Eigen::Vector3d origin = camera_centre(view.cam_from_world);
+  // Each row's camera: the view's, or under a rolling shutter the pose at that row's readout.
+  std::vector<Eigen::Matrix3d> row_world_from_cam(static_cast<std::size_t>(h));
+  std::vector<Eigen::Vector3d> row_origin(static_cast<std::size_t>(h));
+  for (int row = 0; row < h; ++row) {
+    Rigid3 pose = view.cam_from_world;
+    if (options.rolling_shutter) {
+      const double t = (row + 0.5) / h;
+      const Rigid3& a = options.rolling_shutter->first_row;
+      const Rigid3& b = options.rolling_shutter->last_row;
+      const Eigen::Quaterniond q = a.rotation.slerp(t, b.rotation);
+      const Eigen::Vector3d centre = (1 - t) * camera_centre(a) + t * camera_centre(b);
+      pose = Rigid3::from_matrix(q.toRotationMatrix(), -(q * centre));
+    }
+    row_world_from_cam[static_cast<std::size_t>(row)] = pose.rotation.toRotationMatrix().transpose();
+    row_origin[static_cast<std::size_t>(row)] = camera_centre(pose);
+  }
   cv::Mat linear(h, w, CV_32FC3);
   RenderedView out;
   out.mask = cv::Mat::zeros(h, w, CV_8UC1);
   const std::uint64_t view_seed = mix_hash(options.seed ^ mix_hash(static_cast<std::uint64_t>(options.view_index) + 0x51ed));
   parallel_for(static_cast<std::size_t>(h), [&](std::size_t begin, std::size_t end, int) {
     for (std::size_t row = begin; row < end; ++row) {
+      const Eigen::Matrix3d& world_from_cam = row_world_from_cam[row];
+      const Eigen::Vector3d& origin = row_origin[row];
       for (int col = 0; col < w; ++col) {
         Eigen::Vector3d sum = Eigen::Vector3d::Zero();
         int hand_hits = 0;

@@ -29,6 +29,14 @@ struct RenderOptions {
   Eigen::Vector3d white_balance = Eigen::Vector3d::Ones();
   double defocus_sigma_px = 0.0;
   double motion_blur_px = 0.0, motion_blur_angle_deg = 0.0;
+  // A rolling shutter: the sensor's rows are read one after another while the camera moves, so
+  // row r sees from the pose interpolated between these two (rotation slerped, centre lerped) at
+  // (r + 0.5) / height; the view's own pose is then only the middle row's. Unset: every row
+  // sees from the view's pose (a global shutter, as a still photo).
+  struct RollingShutter {
+    Rigid3 first_row, last_row;  // cam_from_world
+  };
+  std::optional<RollingShutter> rolling_shutter;
   int view_index = 0;         // part of the sample seeds
   std::uint64_t seed = 0;
 };

@@ -117,12 +117,7 @@ void move_hand(HandScene& scene, const Eigen::Isometry3d& motion) {
   scene.world_from_rig = motion * scene.world_from_rig;
 }
 
-std::vector<View> make_arc_views(const HandScene& scene, const ArcOptions& options,
-                                 std::uint64_t seed) {
-  std::mt19937_64 rng(seed);
-  auto jitter = [&](double half_width) {
-    return std::uniform_real_distribution<double>(-half_width, half_width)(rng);
-  };
+Camera arc_camera(const ArcOptions& options) {
   // 35 mm-equivalent focal length is quoted against the 43.27 mm diagonal of a 36 x 24 frame.
   const double diagonal_px = std::hypot(options.width, options.height);
   const double focal_px = diagonal_px * options.focal_35mm / std::hypot(36.0, 24.0);
@@ -132,52 +127,81 @@ std::vector<View> make_arc_views(const HandScene& scene, const ArcOptions& optio
     camera.model = CameraModel::kSimpleRadial;
     camera.params = {focal_px, 0.5 * options.width, 0.5 * options.height, options.radial_k};
   }
+  return camera;
+}
+
+ArcJitter draw_arc_jitter(const ArcOptions& options, std::mt19937_64& rng) {
+  auto jitter = [&](double half_width) {
+    return std::uniform_real_distribution<double>(-half_width, half_width)(rng);
+  };
+  ArcJitter j;
+  j.distance = jitter(options.distance_jitter);
+  j.height_mm = jitter(options.height_jitter_mm);
+  // Drawn in the one expression the captures have always used, so a capture stays bit for bit.
+  j.aim_mm = Eigen::Vector3d(jitter(options.aim_jitter_mm), jitter(options.aim_jitter_mm),
+                             jitter(options.aim_jitter_mm));
+  if (options.aim_jitter_deg > 0) {
+    j.aim_yaw_deg = jitter(options.aim_jitter_deg);
+    j.aim_pitch_deg = jitter(options.aim_jitter_deg);
+  }
+  j.roll_deg = jitter(options.roll_jitter_deg);
+  return j;
+}
+
+View arc_view(const HandScene& scene, const ArcOptions& options, const Camera& camera, double arc,
+              const ArcJitter& j) {
   const double kPiOver180 = kPi / 180.0;
-  // One view's camera on the arc at `arc` degrees.
+  const double alpha = arc * kPiOver180;
+  const double distance = options.distance_mm * scene.subject_scale * (1.0 + j.distance);
+  Eigen::Vector3d centre = scene.centre + distance * (std::cos(alpha) * scene.palmar_world +
+                                                      std::sin(alpha) * Eigen::Vector3d::UnitZ());
+  centre.z() += j.height_mm;
+  centre.z() = std::max(centre.z(), 15.0);  // a phone lying on the table at worst
+  Eigen::Vector3d target = scene.centre + j.aim_mm;
+  if (j.aim_yaw_deg != 0 || j.aim_pitch_deg != 0) {
+    // The hand off the image centre: the viewing direction turned by up to that angle.
+    const double reach = (target - centre).norm();
+    const Eigen::Vector3d f = (target - centre).normalized();
+    Eigen::Vector3d side = f.cross(Eigen::Vector3d::UnitX());
+    if (side.norm() < 1e-6) side = f.cross(Eigen::Vector3d::UnitY());
+    side.normalize();
+    const Eigen::Vector3d up = side.cross(f);
+    target += reach * (std::tan(j.aim_yaw_deg * kPiOver180) * side +
+                       std::tan(j.aim_pitch_deg * kPiOver180) * up);
+  }
+  // Image x along the hand's long axis (+x world), rolled by the jitter.
+  const Eigen::Vector3d forward = (target - centre).normalized();
+  Eigen::Vector3d right = Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX().dot(forward) * forward;
+  right.normalize();
+  Eigen::Vector3d down = forward.cross(right);
+  if (options.upright && down.z() > 0) {
+    right = -right;
+    down = -down;
+  }
+  const double roll = j.roll_deg * kPiOver180;
+  const Eigen::Vector3d r2 = std::cos(roll) * right + std::sin(roll) * down;
+  down = forward.cross(r2);
+  Eigen::Matrix3d cam_from_world_r;
+  cam_from_world_r.row(0) = r2;
+  cam_from_world_r.row(1) = down;
+  cam_from_world_r.row(2) = forward;
+  View view;
+  view.camera = camera;
+  view.cam_from_world = Rigid3::from_matrix(cam_from_world_r, -cam_from_world_r * centre);
+  view.arc_deg = arc;
+  return view;
+}
+
+std::vector<View> make_arc_views(const HandScene& scene, const ArcOptions& options,
+                                 std::uint64_t seed) {
+  std::mt19937_64 rng(seed);
+  auto jitter = [&](double half_width) {
+    return std::uniform_real_distribution<double>(-half_width, half_width)(rng);
+  };
+  const Camera camera = arc_camera(options);
+  const double kPiOver180 = kPi / 180.0;
   auto view_at = [&](double arc) {
-    const double alpha = arc * kPiOver180;
-    const double distance =
-        options.distance_mm * scene.subject_scale * (1.0 + jitter(options.distance_jitter));
-    Eigen::Vector3d centre = scene.centre + distance * (std::cos(alpha) * scene.palmar_world +
-                                                        std::sin(alpha) * Eigen::Vector3d::UnitZ());
-    centre.z() += jitter(options.height_jitter_mm);
-    centre.z() = std::max(centre.z(), 15.0);  // a phone lying on the table at worst
-    Eigen::Vector3d target =
-        scene.centre + Eigen::Vector3d(jitter(options.aim_jitter_mm), jitter(options.aim_jitter_mm),
-                                       jitter(options.aim_jitter_mm));
-    if (options.aim_jitter_deg > 0) {
-      // The hand off the image centre: the viewing direction turned by up to that angle.
-      const double reach = (target - centre).norm();
-      const double yaw = jitter(options.aim_jitter_deg) * kPiOver180;
-      const double pitch = jitter(options.aim_jitter_deg) * kPiOver180;
-      const Eigen::Vector3d f = (target - centre).normalized();
-      Eigen::Vector3d side = f.cross(Eigen::Vector3d::UnitX());
-      if (side.norm() < 1e-6) side = f.cross(Eigen::Vector3d::UnitY());
-      side.normalize();
-      const Eigen::Vector3d up = side.cross(f);
-      target += reach * (std::tan(yaw) * side + std::tan(pitch) * up);
-    }
-    // Image x along the hand's long axis (+x world), rolled by the jitter.
-    const Eigen::Vector3d forward = (target - centre).normalized();
-    Eigen::Vector3d right = Eigen::Vector3d::UnitX() - Eigen::Vector3d::UnitX().dot(forward) * forward;
-    right.normalize();
-    Eigen::Vector3d down = forward.cross(right);
-    if (options.upright && down.z() > 0) {
-      right = -right;
-      down = -down;
-    }
-    const double roll = jitter(options.roll_jitter_deg) * kPiOver180;
-    const Eigen::Vector3d r2 = std::cos(roll) * right + std::sin(roll) * down;
-    down = forward.cross(r2);
-    Eigen::Matrix3d cam_from_world_r;
-    cam_from_world_r.row(0) = r2;
-    cam_from_world_r.row(1) = down;
-    cam_from_world_r.row(2) = forward;
-    View view;
-    view.camera = camera;
-    view.cam_from_world = Rigid3::from_matrix(cam_from_world_r, -cam_from_world_r * centre);
-    view.arc_deg = arc;
-    return view;
+    return arc_view(scene, options, camera, arc, draw_arc_jitter(options, rng));
   };
   const int repeats = std::clamp(options.repeated_views, 0, std::max(0, options.views - 2));
   const int places = options.views - repeats;

@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 #include <array>
 #include <cstdint>
+#include <random>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -114,5 +115,20 @@ struct View {
 
 std::vector<View> make_arc_views(const HandScene& scene, const ArcOptions& options,
                                  std::uint64_t seed);
+
+// The pieces make_arc_views is built from, for a continuous sweep (synth/sweep.h): the camera
+// of every view, one place's deviations from the ideal arc (each uniform within the options'
+// half-widths), and the view at `arc` degrees with those deviations.
+struct ArcJitter {
+  double distance = 0;  // relative
+  double height_mm = 0;
+  Eigen::Vector3d aim_mm = Eigen::Vector3d::Zero();
+  double aim_yaw_deg = 0, aim_pitch_deg = 0;
+  double roll_deg = 0;
+};
+Camera arc_camera(const ArcOptions& options);
+ArcJitter draw_arc_jitter(const ArcOptions& options, std::mt19937_64& rng);
+View arc_view(const HandScene& scene, const ArcOptions& options, const Camera& camera, double arc,
+              const ArcJitter& jitter);
 
 }  // namespace hs
