@@ -5,7 +5,7 @@ mkdir -p "$measure_tmp/empty" "$measure_tmp/junk"
 echo "not a photo" > "$measure_tmp/junk/notes.txt"
 printf 'garbage' > "$measure_tmp/junk/broken.jpg"
 check "measure: --help lists every stage's options" 0 "$bin" measure --help
-for group in "Camera poses" Landmarks Masks Splats Carving Joints Angles; do
+for group in "Video (when the input is a video file)" "Camera poses" Landmarks Masks Splats Carving Joints Angles; do
   grep -q "^$group:" /tmp/hs_cli_out.$$ || { echo "FAIL: measure --help lacks $group"; fail=1; }
 done
 check "measure: needs --out" 2 "$bin" measure "$measure_tmp/empty"
@@ -19,6 +19,16 @@ grep -q "skipping .*broken.jpg" /tmp/hs_cli_err.$$ || { echo "FAIL: measure: no 
 check "measure: output inside the photos is refused" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/junk/out"
 check "measure: bad carving fraction" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out4" --carve-fraction 1.5
 check "measure: bad triangulation name" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out5" --triangulation magic
+printf 'not a video' > "$measure_tmp/hand.mov"
+check "measure: a broken video" 1 "$bin" measure "$measure_tmp/hand.mov" --out "$measure_tmp/out6"
+grep -q "not a video FFmpeg can read.*: $measure_tmp/hand.mov$" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: measure: broken-video message"; cat /tmp/hs_cli_err.$$; fail=1; }
+[[ ! -e $measure_tmp/out6/result.json && ! -e $measure_tmp/out6/images/.stage.json ]] \
+  || { echo "FAIL: measure: a broken video left results"; fail=1; }
+check "measure: a file that is neither photos nor video" 1 "$bin" measure "$measure_tmp/junk/notes.txt" --out "$measure_tmp/out7"
+grep -q "nor a video" /tmp/hs_cli_err.$$ || { echo "FAIL: measure: not-a-video message"; cat /tmp/hs_cli_err.$$; fail=1; }
+check "measure: the video itself as the output is refused" 2 "$bin" measure "$measure_tmp/hand.mov" --out "$measure_tmp/hand.mov"
+check "measure: too few video frames is a usage error" 2 "$bin" measure "$measure_tmp/hand.mov" --out "$measure_tmp/out8" --video-frames 2
 mkdir -p "$measure_tmp/busy"
 flock "$measure_tmp/busy/.lock" sleep 60 &
 locker=$!

@@ -35,6 +35,27 @@ if command -v identify >/dev/null; then
 fi
 grep -q '"realism": "clinic"' "$synth_dir/clinic/truth/capture.json" \
   || { echo "FAIL: synth clinic: capture.json realism"; fail=1; }
+# A video sweep: the file ffprobe (an independent reader) sees as H.264 with the rotation tag
+# and the frame count asked for, and the truth per frame.
+check "synth: video sweep" 0 "$bin" -q synth --out "$synth_dir/video" --size 64x48 --samples 1 \
+  --video sweep.mp4 --video-seconds 1 --video-fps 6 --video-rotation 90 --realism handheld
+for f in sweep.mp4 truth/frames.json truth/masks/frame_00005.png truth/cameras.txt; do
+  [[ -f $synth_dir/video/$f ]] || { echo "FAIL: synth video: $f missing"; fail=1; }
+done
+[[ ! -e $synth_dir/video/images && ! -e $synth_dir/video/.frames ]] \
+  || { echo "FAIL: synth video: photos or frames left beside the video"; fail=1; }
+grep -c "frame_0000[0-5].png" "$synth_dir/video/truth/images.txt" | grep -qx 6 \
+  || { echo "FAIL: synth video: one true camera per frame"; fail=1; }
+if command -v ffprobe >/dev/null; then
+  probe=$(ffprobe -loglevel error -show_streams "$synth_dir/video/sweep.mp4")
+  grep -q "codec_name=h264" <<<"$probe" && grep -q "nb_frames=6" <<<"$probe" && grep -q "rotation=90" <<<"$probe" \
+    && grep -q "^width=48" <<<"$probe" \
+    || { echo "FAIL: synth video: ffprobe sees $(tr '\n' ' ' <<<"$probe" | head -c 400)"; fail=1; }
+fi
+check "synth: a video name with a folder is a usage error" 2 "$bin" synth --out "$synth_dir/x" \
+  --video sub/sweep.mp4
+check "synth: a video rotation of 45 is a usage error" 2 "$bin" synth --out "$synth_dir/x" \
+  --video sweep.mp4 --video-rotation 45
 check "synth: unknown realism is a usage error" 2 "$bin" synth --out "$synth_dir/x" --realism cinema
 check "synth: unknown anatomy is a usage error" 2 "$bin" synth --out "$synth_dir/x" --anatomy giant
 echo '{"girth": {"index": [1, 1, 9, 1]}}' >"$synth_dir/fat.json"

@@ -576,7 +576,9 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   // Never write into the user's photos: refuse an output inside (or equal to) the photo folder.
   const auto rel = out_abs.lexically_relative(photos_abs);
   if (!rel.empty() && *rel.begin() != "..") {
-    throw UsageError("the output folder must not be inside the photo folder", out.string());
+    throw UsageError(is_video_input(photos_abs) ? "the output folder must not be the video"
+                                                : "the output folder must not be inside the photo folder",
+                     out.string());
   }
   RunState s(out_abs);
   std::vector<std::filesystem::path> candidates;

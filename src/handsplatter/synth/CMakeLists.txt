@@ -8,6 +8,6 @@ hs_library(synth
   DEPS hs::core hs::io hs::goniometry TinyGLTF::TinyGLTF embree exiv2lib nlohmann_json::nlohmann_json)
 
 hs_test(synth SOURCES rig_test.cc subdivision_test.cc pose_test.cc capture_test.cc anatomy_test.cc
-                     realism_test.cc DEPS hs::synth)
+                     realism_test.cc sweep_test.cc DEPS hs::synth)
 hs_fuzzer(pose SOURCES pose_fuzz.cc DEPS hs::synth SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/testdata/fuzz/pose)
 hs_fuzzer(anatomy SOURCES anatomy_fuzz.cc DEPS hs::synth SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/testdata/fuzz/anatomy)
