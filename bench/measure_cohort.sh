@@ -7,7 +7,8 @@
 #
 #   bench/measure_cohort.sh COHORT OUT [--subjects "subject_01 subject_05"] [-- MEASURE OPTIONS]
 #
-# COHORT is a `synth-cohort` folder; OUT/measure/S the workspaces (a re-run resumes them),
+# COHORT is a `synth-cohort` folder of photos or of videos (`--video`: each subject's video is
+# measured instead of its images/); OUT/measure/S the workspaces (a re-run resumes them),
 # OUT/angles.csv the angles of every subject, OUT/runs.csv the per-subject figures. Score with
 # bench/score_methods.py COHORT common A=OUT1/angles.csv B=OUT2/angles.csv.
 set -euo pipefail
@@ -32,15 +33,19 @@ first=1
 for name in $subjects; do
   dir=$cohort/$name
   hand=$(grep -o '"hand": *"[a-z]*"' "$dir/truth/capture.json" | head -1 | grep -o 'left\|right')
+  input=$dir/images
+  [[ -d $input ]] || input=$(ls "$dir"/*.mp4 "$dir"/*.mov "$dir"/*.mkv 2>/dev/null | head -1)
+  [[ -e $input ]] || { echo "measure_cohort.sh: $dir has neither images/ nor a video" >&2; exit 1; }
   echo "== $name ($hand hand)" >&2
   /usr/bin/time -f '%e %U %S' -o "$out/measure/$name.time" \
-    "$HS" --quiet measure "$dir/images" --out "$out/measure/$name" --subject "$name" --hand "$hand" "$@" \
+    "$HS" --quiet measure "$input" --out "$out/measure/$name" --subject "$name" --hand "$hand" "$@" \
     > "$out/measure/$name.log"
   "$HS" inspect --json --truth "$dir/truth" "$out/measure/$name/poses/sparse" > "$out/measure/$name.poses.json"
-  python3 - "$out/measure/$name" "$name" "$(ls "$dir/images" | wc -l)" >> "$out/runs.csv" <<'PY'
+  python3 - "$out/measure/$name" "$name" >> "$out/runs.csv" <<'PY'
 import json, sys
-ws, name, views = sys.argv[1:]
+ws, name = sys.argv[1:]
 r = json.load(open(ws + "/result.json"))
+views = len(r["stages"]["images"]["names"])  # the photos, or the frames taken from a video
 wall, user, system = (float(x) for x in open(ws + ".time").read().split())
 e = json.load(open(ws + ".poses.json"))["pose_error"]
 print(f"{name},{r['stages']['poses']['registered']},{views},{r['timings_s']['poses']:.1f},{wall:.1f},"

@@ -97,8 +97,14 @@ void angles_section(std::ostringstream& out, const json& result) {
 // Which frames of the video were measured, on its timeline: a tick per frame taken, red where
 // the hand was out of view.
 void video_section(std::ostringstream& out, const json& result) {
-  if (!result.contains("video")) return;
-  const TakenFrames v = result["video"].get<TakenFrames>();
+  if (!result.is_object() || !result.contains("video")) return;
+  TakenFrames v;
+  try {
+    v = result["video"].get<TakenFrames>();
+  } catch (const json::exception&) {
+    out << "<h2>The video</h2>\n<p>The record of the frames taken cannot be read.</p>\n";
+    return;
+  }
   out << "<h2>The video</h2>\n<p>" << html_escape(text_of(result, "photos")) << ": "
       << fixed(v.duration_s, 1) << " s, " << v.total_frames << " frames at " << fixed(v.fps, 1)
       << " frames a second" << (v.rotation_deg ? ", turned " + std::to_string(v.rotation_deg) + "&deg; by its tag" : "")
@@ -138,13 +144,13 @@ void video_section(std::ostringstream& out, const json& result) {
 }
 
 void views_section(std::ostringstream& out, const json& result) {
-  out << "<h2>Photos and views</h2>\n<ul>\n";
+  out << "<h2>" << (result.contains("video") ? "Frames and views" : "Photos and views") << "</h2>\n<ul>\n";
   const json stages = result.value("stages", json::object());
   if (stages.contains("poses")) {
     const json& p = stages["poses"];
     out << "<li>Camera poses (" << html_escape(text_of(p, "source")) << "): "
         << html_escape(text_of(p, "registered")) << " of " << html_escape(text_of(p, "total"))
-        << " photos registered.</li>\n";
+        << (result.contains("video") ? " frames" : " photos") << " registered.</li>\n";
   }
   if (stages.contains("landmarks")) {
     const json& l = stages["landmarks"];
@@ -194,7 +200,8 @@ void figures_section(std::ostringstream& out, const std::vector<ReportFigure>& f
 void run_section(std::ostringstream& out, const json& result) {
   out << "<h2>How this was measured</h2>\n";
   if (result.contains("photos")) {
-    out << "<p>Photos: <code>" << html_escape(text_of(result, "photos")) << "</code>.</p>\n";
+    out << "<p>" << (result.contains("video") ? "Video" : "Photos") << ": <code>"
+        << html_escape(text_of(result, "photos")) << "</code>.</p>\n";
   }
   const json timings = result.value("timings_s", json::object());
   const json reused = result.value("stages_reused", json::object());

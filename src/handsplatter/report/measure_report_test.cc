@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include "handsplatter/video/frames.h"
+
 namespace hs {
 namespace {
 
@@ -65,8 +67,32 @@ TEST(MeasureReport, EmbedsFigures) {
 
 TEST(MeasureReport, SurvivesAResultWithFieldsMissingOrOfTheWrongType) {
   EXPECT_NE(measure_report_html(json::object(), {}).find("</html>"), std::string::npos);
-  json odd = {{"angles", {{{"finger", 3}, {"angle_deg", "x"}}}}, {"stages", 5}, {"timings_s", 2}};
+  json odd = {{"angles", {{{"finger", 3}, {"angle_deg", "x"}}}}, {"stages", 5}, {"timings_s", 2},
+              {"video", {{"frames", 7}}}};
   EXPECT_NO_THROW(measure_report_html(odd, {}));
+  EXPECT_NE(measure_report_html(odd, {}).find("cannot be read"), std::string::npos);
+}
+
+TEST(MeasureReport, AVideoShowsTheFramesTakenOnItsTimeline) {
+  json result = example_result();
+  result["photos"] = "/clinic/<hand>.mp4";
+  TakenFrames v;
+  v.total_frames = 300;
+  v.fps = 30;
+  v.duration_s = 10;
+  v.rotation_deg = 90;
+  v.hand_absent = {{4.0, 5.0}};
+  v.frames = {{12, 0.4, 0.21, "frame_00012.png"}, {250, 8.33, 0.3, "frame_00250.png"}};
+  result["video"] = v;
+  const std::string html = measure_report_html(result, {});
+  EXPECT_NE(html.find("300 frames at 30.0 frames a second, turned 90&deg; by its tag; 2 frames taken"),
+            std::string::npos);
+  EXPECT_NE(html.find("/clinic/&lt;hand&gt;.mp4"), std::string::npos);
+  EXPECT_EQ(html.find("<hand>"), std::string::npos);
+  EXPECT_NE(html.find("x1=\"533.1\""), std::string::npos) << "frame 250 at 8.33 of 10 s on 640 px";
+  EXPECT_NE(html.find("<title>no hand 4.0-5.0 s</title>"), std::string::npos);
+  EXPECT_NE(html.find("<td>frame_00250.png</td>"), std::string::npos);
+  EXPECT_NE(html.find("22 of 24 frames registered"), std::string::npos);
 }
 
 }  // namespace
