@@ -11,7 +11,7 @@
 #include <sstream>
 
 #include "handsplatter/core/error.h"
-#include "handsplatter/stats/angle_table.h"
+#include "handsplatter/pipeline/measure_testing.h"
 #include "handsplatter/synth/test_capture.h"
 
 namespace hs {
@@ -75,20 +75,9 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
             17);  // 70% of the views
 
   // Against the truth: every joint measured, and the fingers within a clinically plain range.
-  stats::AngleTable truth = stats::read_angle_table(capture() / "truth" / "angles.csv");
-  stats::AngleTable measured = stats::read_angle_table(out / "angles.csv");
-  truth.has_hand = measured.has_hand = false;
-  for (auto* t : {&truth, &measured}) {
-    for (auto& row : t->rows) {
-      row.key.hand.clear();
-      row.key.subject = "s";
-    }
-  }
-  const auto matching = stats::match_tables(truth, measured);
-  EXPECT_GE(matching.pairs.size(), 12u);
-  double sum_abs = 0;
-  for (const auto& pair : matching.pairs) sum_abs += std::abs(pair.difference());
-  const double mae = sum_abs / matching.pairs.size();
+  const auto agreement = testing::agreement_with_truth(capture() / "truth" / "angles.csv", out / "angles.csv");
+  EXPECT_GE(agreement.joints, 12u);
+  const double mae = agreement.mae_deg;
   RecordProperty("mae_deg", std::to_string(mae));
   EXPECT_LT(mae, 10.0);
 

@@ -12,7 +12,7 @@
 #include "handsplatter/io/colmap_model.h"
 #include "handsplatter/pipeline/measure.h"
 #include "handsplatter/sfm/pose_error.h"
-#include "handsplatter/stats/angle_table.h"
+#include "handsplatter/pipeline/measure_testing.h"
 #include "handsplatter/synth/capture.h"
 
 namespace hs {
@@ -37,23 +37,6 @@ const fs::path& sweep() {
     return d;
   }();
   return dir;
-}
-
-double mae_against_truth(const fs::path& angles_csv) {
-  stats::AngleTable truth = stats::read_angle_table(sweep() / "truth" / "angles.csv");
-  stats::AngleTable measured = stats::read_angle_table(angles_csv);
-  truth.has_hand = measured.has_hand = false;
-  for (auto* t : {&truth, &measured}) {
-    for (auto& row : t->rows) {
-      row.key.hand.clear();
-      row.key.subject = "s";
-    }
-  }
-  const auto matching = stats::match_tables(truth, measured);
-  EXPECT_GE(matching.pairs.size(), 10u);
-  double sum = 0;
-  for (const auto& pair : matching.pairs) sum += std::abs(pair.difference());
-  return matching.pairs.empty() ? 1e9 : sum / matching.pairs.size();
 }
 
 TEST(MeasureVideo, SweepToAngles) {
@@ -85,7 +68,9 @@ TEST(MeasureVideo, SweepToAngles) {
   EXPECT_LT(poses.median_centre_error, 0.02 * radius_mm);
   EXPECT_LT(poses.median_rotation_deg, 1.0);
 
-  const double mae = mae_against_truth(out / "angles.csv");
+  const auto agreement = testing::agreement_with_truth(sweep() / "truth" / "angles.csv", out / "angles.csv");
+  EXPECT_GE(agreement.joints, 10u);
+  const double mae = agreement.mae_deg;
   RecordProperty("mae_deg", std::to_string(mae));
   EXPECT_LT(mae, 12.0);
 

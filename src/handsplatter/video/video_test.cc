@@ -200,7 +200,7 @@ TEST_F(VideoFile, TakesSharpFramesWithTheHandAndNamesThemByIndex) {
   EXPECT_LT(t.median_blur, 0.35);
 }
 
-// Writes `frames` into an MJPEG .avi (OpenCV's own writer), each through `edit`.
+// Copies the video `from` into an MJPEG .avi at `to` (OpenCV's own writer), each frame through `edit`.
 template <class Edit>
 fs::path rewrite(const fs::path& from, const fs::path& to, Edit edit) {
   VideoReader in(from);
@@ -217,36 +217,33 @@ fs::path rewrite(const fs::path& from, const fs::path& to, Edit edit) {
   return to;
 }
 
+// take_frames of `video` into a fresh `out` fails with an hs::Error whose message holds every
+// one of `texts`, and leaves `out` empty.
+void expect_refused(const fs::path& video, const fs::path& out, const std::vector<std::string>& texts) {
+  fs::create_directories(out);
+  VideoOptions o;
+  o.frames = 8;
+  o.min_frames = 4;
+  try {
+    take_frames(video, out, 480, o);
+    ADD_FAILURE() << "expected an error for " << video;
+  } catch (const Error& e) {
+    for (const std::string& text : texts) {
+      EXPECT_NE(std::string(e.what()).find(text), std::string::npos) << e.what();
+    }
+  }
+  EXPECT_TRUE(fs::is_empty(out));
+}
+
 TEST_F(VideoFile, HandLeavingTheFrameIsAnErrorNamingWhen) {
   const fs::path dir = scratch("absent");
   const fs::path video = rewrite(clip(0) / "sweep.mp4", dir / "absent.avi", [](int i, cv::Mat& rgb) {
     if (i >= 10) rgb.setTo(cv::Scalar(140, 120, 100));  // the camera turned away from the hand
   });
-  VideoOptions o;
-  o.frames = 8;
-  o.min_frames = 4;
-  try {
-    take_frames(video, dir / "out", 480, o);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("out of the frame for 1.0 of 2.0 s (1.0-2.0 s)"), std::string::npos)
-        << e.what();
-    EXPECT_NE(std::string(e.what()).find("absent.avi"), std::string::npos);
-  }
-  fs::create_directories(dir / "blank");
+  expect_refused(video, dir / "out", {"out of the frame for 1.0 of 2.0 s (1.0-2.0 s)", "absent.avi"});
   const fs::path none = rewrite(clip(0) / "sweep.mp4", dir / "none.avi",
                                 [](int, cv::Mat& rgb) { rgb.setTo(cv::Scalar(140, 120, 100)); });
-  EXPECT_THROW(
-      {
-        try {
-          take_frames(none, dir / "blank", 480, o);
-        } catch (const Error& e) {
-          EXPECT_NE(std::string(e.what()).find("no hand in any frame"), std::string::npos) << e.what();
-          throw;
-        }
-      },
-      Error);
-  EXPECT_TRUE(fs::is_empty(dir / "blank"));
+  expect_refused(none, dir / "blank", {"no hand in any frame"});
 }
 
 TEST_F(VideoFile, ABlurredVideoIsAnErrorSayingWhatToDo) {
@@ -254,18 +251,7 @@ TEST_F(VideoFile, ABlurredVideoIsAnErrorSayingWhatToDo) {
   const fs::path video = rewrite(clip(0) / "sweep.mp4", dir / "blurred.avi", [](int, cv::Mat& rgb) {
     cv::GaussianBlur(rgb, rgb, cv::Size(0, 0), 4.0);
   });
-  fs::create_directories(dir / "out");
-  VideoOptions o;
-  o.frames = 8;
-  o.min_frames = 4;
-  try {
-    take_frames(video, dir / "out", 480, o);
-    FAIL() << "expected an error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("frames are sharp enough"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("film more slowly"), std::string::npos) << e.what();
-  }
-  EXPECT_TRUE(fs::is_empty(dir / "out"));
+  expect_refused(video, dir / "out", {"frames are sharp enough", "film more slowly"});
 }
 
 TEST(VideoReader, RefusesWhatIsNotAVideo) {
