@@ -19,3 +19,7 @@ hs_bench(segment SOURCES segment_bench.cc DEPS hs::segment hs::hands hs::synth h
 add_executable(bench_rescore rescore.cc)
 target_link_libraries(bench_rescore PRIVATE hs::pipeline)
 set_target_properties(bench_rescore PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+
+add_executable(bench_camera_sensitivity camera_sensitivity.cc)
+target_link_libraries(bench_camera_sensitivity PRIVATE hs::pipeline)
+set_target_properties(bench_camera_sensitivity PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)

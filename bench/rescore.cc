@@ -24,28 +24,21 @@
 
 namespace {
 
-struct Method {
-  hs::Triangulation triangulation;
-  hs::Refinement refinement;
-};
-
-std::vector<Method> parse_methods(const std::string& list) {
-  std::vector<Method> out;
+std::vector<hs::EstimationMethod> parse_methods(const std::string& list) {
+  std::vector<hs::EstimationMethod> out;
   std::stringstream in(list);
   std::string item;
   while (std::getline(in, item, ',')) {
-    const auto plus = item.find('+');
-    const auto t = hs::triangulation_from_name(item.substr(0, plus));
-    const auto r = plus == std::string::npos ? std::nullopt : hs::refinement_from_name(item.substr(plus + 1));
-    if (!t || !r) throw hs::UsageError("not a method (triangulation+refinement): " + item, "--methods");
-    out.push_back({*t, *r});
+    const auto m = hs::estimation_method_from_name(item);
+    if (!m) throw hs::UsageError("not a method (triangulation+refinement): " + item, "--methods");
+    out.push_back(*m);
   }
   return out;
 }
 
 int run(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  std::vector<Method> methods = parse_methods("robust+none,robust+handfit");
+  std::vector<hs::EstimationMethod> methods = parse_methods("robust+none,robust+handfit");
   hs::JointEstimationOptions options;
   std::vector<std::filesystem::path> workspaces;
   std::filesystem::path out;
@@ -80,7 +73,7 @@ int run(int argc, char** argv) {
   for (const auto& workspace : workspaces) {
     const hs::WorkspaceSubject s = hs::load_workspace_subject(workspace);
     const auto field = hs::cloud_density(s.inputs);
-    for (const Method& m : methods) {
+    for (const hs::EstimationMethod& m : methods) {
       const auto start = std::chrono::steady_clock::now();
       const hs::HandEstimate estimate =
           hs::estimate_from_inputs(s.inputs, m.triangulation, m.refinement, field.get(), s.hand, options);

@@ -40,6 +40,15 @@ std::optional<Triangulation> triangulation_from_name(std::string_view name) {
   return std::nullopt;
 }
 
+std::optional<EstimationMethod> estimation_method_from_name(std::string_view name) {
+  const auto plus = name.find('+');
+  if (plus == std::string_view::npos) return std::nullopt;
+  const auto t = triangulation_from_name(name.substr(0, plus));
+  const auto r = refinement_from_name(name.substr(plus + 1));
+  if (!t || !r) return std::nullopt;
+  return EstimationMethod{*t, *r};
+}
+
 void JointQcOptions::check() const {
   if (!(max_reprojection_px > 0)) {
     throw UsageError("the reprojection limit must be positive", "--qc-max-reprojection");

@@ -32,6 +32,12 @@ std::string_view refinement_name(Refinement refinement);  // "none", "hillclimb"
 const std::vector<Refinement>& all_refinements();
 std::optional<Triangulation> triangulation_from_name(std::string_view name);
 std::optional<Refinement> refinement_from_name(std::string_view name);
+// A joint-estimation method as the bench tools name it: "triangulation+refinement" (robust+none).
+struct EstimationMethod {
+  Triangulation triangulation = Triangulation::kRobust;
+  Refinement refinement = Refinement::kNone;
+};
+std::optional<EstimationMethod> estimation_method_from_name(std::string_view name);
 
 // One view's landmarks (pixels in its camera) and the landmark model's presence score.
 struct ViewObservation {

@@ -84,6 +84,21 @@ struct Scene {
   }
 };
 
+TEST(JointEstimation, MethodNamesReadBack) {
+  for (Triangulation t : {Triangulation::kPaper, Triangulation::kRobust}) {
+    for (Refinement r : all_refinements()) {
+      const auto m = estimation_method_from_name(std::string(triangulation_name(t)) + "+" +
+                                                 std::string(refinement_name(r)));
+      ASSERT_TRUE(m);
+      EXPECT_EQ(m->triangulation, t);
+      EXPECT_EQ(m->refinement, r);
+    }
+  }
+  for (const char* bad : {"robust", "robust+", "+none", "robust+magic", "sparse+none", ""}) {
+    EXPECT_FALSE(estimation_method_from_name(bad)) << bad;
+  }
+}
+
 TEST(JointEstimation, RobustTriangulationRecoversTheAnglesClosely) {
   const Scene scene(0.7);
   const auto by_landmark = observations_by_landmark(scene.observations);
