@@ -34,8 +34,11 @@ for name in $subjects; do
   dir=$cohort/$name
   hand=$(grep -o '"hand": *"[a-z]*"' "$dir/truth/capture.json" | head -1 | grep -o 'left\|right')
   input=$dir/images
-  [[ -d $input ]] || input=$(ls "$dir"/*.mp4 "$dir"/*.mov "$dir"/*.mkv 2>/dev/null | head -1)
-  [[ -e $input ]] || { echo "measure_cohort.sh: $dir has neither images/ nor a video" >&2; exit 1; }
+  if [[ ! -d $input ]]; then
+    input=""
+    for v in "$dir"/*.mp4 "$dir"/*.mov "$dir"/*.mkv; do [[ -f $v ]] && { input=$v; break; }; done
+  fi
+  [[ -n $input ]] || { echo "measure_cohort.sh: $dir has neither images/ nor a video" >&2; exit 1; }
   echo "== $name ($hand hand)" >&2
   /usr/bin/time -f '%e %U %S' -o "$out/measure/$name.time" \
     "$HS" --quiet measure "$input" --out "$out/measure/$name" --subject "$name" --hand "$hand" "$@" \
