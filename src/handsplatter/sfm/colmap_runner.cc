@@ -53,7 +53,10 @@ class ColmapSession {
     }
   }
 
-  void step(const std::string& command, std::vector<std::string> args) {
+  // Runs one COLMAP command; a failure is an hs::Error quoting the log, except, when
+  // `may_find_nothing`, COLMAP's own "failed" exit (1, not a signal) of a mapper that found no
+  // initial pair: then false, and the caller's retries go on.
+  bool step(const std::string& command, std::vector<std::string> args, bool may_find_nothing = false) {
     log_verbose("colmap " + command);
     {
       std::ofstream log(log_, std::ios::app);
@@ -71,12 +74,17 @@ class ColmapSession {
                       " s and was stopped (hung?); its log ends:\n" + tail_of_file(log_, 8),
                   log_.string());
     }
+    if (result.exit_code == 1 && may_find_nothing) {
+      log_warning("colmap " + command + " built no model (" + tail_of_file(log_, 1) + ")");
+      return false;
+    }
     if (result.exit_code != 0) {
       throw Error("colmap " + command + " failed with exit code " +
                       std::to_string(result.exit_code) + "; its log ends:\n" +
                       tail_of_file(log_, 8),
                   log_.string());
     }
+    return true;
   }
 
   const std::filesystem::path& log() const { return log_; }
@@ -162,7 +170,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
                                "--Mapper.abs_pose_min_inlier_ratio",
                                std::to_string(looser->min_inlier_ratio)});
     }
-    colmap.step("mapper", args);
+    colmap.step("mapper", args, true);
   };
   // The matchers skip pairs a database already holds, so the retry starts from a copy taken
   // before matching.
@@ -175,7 +183,11 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   result.total = static_cast<int>(image_names.size());
   auto keep_largest = [&](const fs::path& models) {
     for (const auto& entry : fs::directory_iterator(models)) {
-      if (!entry.is_directory()) continue;
+      // A mapper that built nothing may leave an empty model folder.
+      if (!entry.is_directory() || (!fs::exists(entry.path() / "images.bin") &&
+                                    !fs::exists(entry.path() / "images.txt"))) {
+        continue;
+      }
       ColmapModel model = read_colmap_model(entry.path());
       if (static_cast<int>(model.images.size()) > result.registered) {
         result.registered = static_cast<int>(model.images.size());

@@ -4,6 +4,8 @@
 
 #include <gtest/gtest.h>
 
+#include "handsplatter/core/subprocess.h"
+
 #include <fstream>
 #include <set>
 
@@ -155,6 +157,35 @@ TEST(ColmapRunner, ACrashingOrHangingColmapIsAClearError) {
               std::string::npos)
         << e.what_part();
   }
+  std::filesystem::remove_all(dir);
+}
+
+// A first mapping that finds no initial pair (COLMAP's exit 1, as on a video's frames whose
+// neighbours matched too little) goes on to the retries instead of failing the run. The real
+// COLMAP behind a script that fails its first mapper call that way.
+TEST(ColmapRunner, AMappingThatFindsNoInitialPairGoesOnToTheRetries) {
+  const auto dir = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_no_pair";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto real = find_executable("colmap");
+  ASSERT_TRUE(real);
+  const auto wrapper = dir / "colmap";
+  std::ofstream(wrapper) << "#!/bin/sh\n"
+                         << "if [ \"$1\" = mapper ] && [ ! -e " << (dir / "failed_once") << " ]; then\n"
+                         << "  touch " << (dir / "failed_once") << "\n"
+                         << "  echo '  => No good initial image pair found.'\n"
+                         << "  echo 'ERROR: failed to create sparse model'; exit 1\nfi\n"
+                         << "exec " << *real << " \"$@\"\n";
+  std::filesystem::permissions(wrapper, std::filesystem::perms::owner_all);
+  auto names = names_in(capture_dir() / "images");
+  names.resize(10);
+  ColmapOptions o;
+  o.binary = wrapper.string();
+  const SfmResult result = run_colmap(capture_dir() / "images", names, dir / "ws", o);
+  EXPECT_TRUE(std::filesystem::exists(dir / "failed_once"));
+  EXPECT_EQ(result.first_registered, 0);
+  EXPECT_GE(result.retries, 1);
+  EXPECT_GE(result.registered, 9);
   std::filesystem::remove_all(dir);
 }
 
