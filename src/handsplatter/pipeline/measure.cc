@@ -213,7 +213,10 @@ void stage_poses(RunState& s, const MeasureOptions& o) {
       source = "transforms " + o.transforms->string();
     } else {
       log_info("poses: running COLMAP on " + std::to_string(s.photos.names.size()) + " images");
-      SfmResult sfm_result = run_colmap(images_dir, s.photos.names, dir / "colmap", o.colmap);
+      ColmapOptions colmap = o.colmap;
+      // A video's frames are in its sweep's order; the sweep's ends do not meet.
+      if (s.video) colmap.wrap = false;
+      SfmResult sfm_result = run_colmap(images_dir, s.photos.names, dir / "colmap", colmap);
       sfm = {{"colmap_first_registered", sfm_result.first_registered},
              {"colmap_retries", sfm_result.retries},
              {"colmap_matched_pairs", sfm_result.matched_pairs},

@@ -43,7 +43,7 @@ struct MeasureOptions {
   // Poses.
   std::optional<std::filesystem::path> colmap_model;
   std::optional<std::filesystem::path> transforms;
-  ColmapOptions colmap;
+  ColmapOptions colmap;                // for a video, wrap is off whatever it says here
   int min_registered = 8;
   // Landmarks.
   hands::HandLandmarkerOptions landmarker;

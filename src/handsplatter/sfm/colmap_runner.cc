@@ -138,7 +138,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     return name.find_first_of(" \t\r\n") != std::string::npos;
   });
   // COLMAP's sequential matcher pairs each image with the next `neighbours`, without wrapping.
-  const auto pairs = neighbour_pairs(n, options.neighbours, listable);
+  const auto pairs = neighbour_pairs(n, options.neighbours, listable && options.wrap);
   const auto pairs_file = workspace / "pairs.txt";
   if (listable) {
     std::ofstream out(pairs_file);

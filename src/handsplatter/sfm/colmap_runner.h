@@ -2,8 +2,8 @@
 //
 //   feature_extractor (one shared camera, images capped at max_image_size)
 //   -> matching: each image with its `neighbours` on either side in file order, the last wrapping
-//      round to the first (a capture is a walk around the hand; a full circle closes), or every
-//      pair (kExhaustive)
+//      round to the first (`wrap`: a capture is a walk around the hand; a full circle closes), or
+//      every pair (kExhaustive)
 //   -> mapper -> the model with the most registered images
 //   -> while the largest model registers fewer than `retry_below` of the images: mapped again
 //      with looser absolute-pose thresholds, each of `retries` in turn; then the same features
@@ -49,6 +49,11 @@ struct ColmapOptions {
   std::string binary = "colmap";
   ColmapMatcher matcher = ColmapMatcher::kAuto;
   int neighbours = 5;                 // matched on either side of an image in file order
+  // The last images matched with the first too: photos of a walk round the hand may close the
+  // circle, and their file order need not start at an end. A video's frames are in the order of
+  // its sweep, whose ends (palmar and dorsal on a 180 degree arc) see nothing in common: there,
+  // matching them only offers the mapper wrong pairs to fold the model on.
+  bool wrap = true;
   int exhaustive_up_to = 60;          // kAuto: every pair only for at most this many images
   int max_image_size = 1600;          // SIFT on images capped at this many pixels per side
   // SIFT on the images doubled (SiftExtraction.first_octave -1, COLMAP's default) only when
@@ -68,7 +73,7 @@ struct ColmapOptions {
   std::vector<ColmapRetry> retries = {{15, 0.15}, {10, 0.10}};
   void check() const;
 };
-HS_DESCRIBE(ColmapOptions, binary, matcher, neighbours, exhaustive_up_to, max_image_size, upsample_below, max_features, camera_model, threads, step_timeout_s, retry_below, retries)
+HS_DESCRIBE(ColmapOptions, binary, matcher, neighbours, wrap, exhaustive_up_to, max_image_size, upsample_below, max_features, camera_model, threads, step_timeout_s, retry_below, retries)
 
 struct SfmResult {
   ColmapModel model;                    // the largest model, in the original images' pixels
