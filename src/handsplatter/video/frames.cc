@@ -137,11 +137,16 @@ std::vector<int> choose_frames(const std::vector<FrameScore>& scores, const Vide
   int i = 0;
   for (int k = 0; k < k_count; ++k) {
     const double end = k + 1 == k_count ? std::numeric_limits<double>::infinity() : (k + 1) * stretch;
+    // The sharpest frame with the hand; in a stretch where the tracker lost it, the sharpest
+    // without: COLMAP needs frames along the whole sweep, and the landmarks stage recovers a
+    // hand it misses from the neighbouring views.
     int best = -1;
     for (; i < n && along[i] < end; ++i) {
       const FrameScore& s = scores[i];
-      if (!s.hand || s.blur > options.max_blur || along[i] < last + 0.5 * stretch) continue;
-      if (best < 0 || s.blur < scores[best].blur) best = i;
+      if (s.blur > options.max_blur || along[i] < last + 0.5 * stretch) continue;
+      const bool better = best < 0 || (s.hand && !scores[best].hand) ||
+                          (s.hand == scores[best].hand && s.blur < scores[best].blur);
+      if (better) best = i;
     }
     if (best >= 0) {
       chosen.push_back(best);

@@ -1,7 +1,7 @@
 // Which frames of a video of a hand to measure from, and taking them: `options.frames` frames
 // spread evenly over the sweep (by how far the camera has moved, not by time, so a pause gives
-// no run of near-duplicates), each the sharpest frame of its stretch in which the palm detector
-// finds the hand, the blur measured on the hand's region (blur.h).
+// no run of near-duplicates), each the sharpest frame of its stretch, one in which the hand is
+// tracked where there is one, the blur measured on the hand's region (blur.h).
 //
 //   pass 1  every frame: its motion from the previous one (mean absolute difference of 64-px
 //           thumbnails), the hand's box (palm detector, a few times a second, carried to the
@@ -41,9 +41,10 @@ struct FrameScore {
 };
 
 // The indices (ascending) of at most `frames` frames: the sweep's cumulative motion cut into
-// `frames` equal stretches, from each the least blurred frame with the hand and blur at most
-// `max_blur` that lies at least half a stretch beyond the last one taken. A video without any
-// motion is cut by frame count instead.
+// `frames` equal stretches, from each the least blurred frame with blur at most `max_blur` that
+// lies at least half a stretch beyond the last one taken, a frame with the hand before any
+// without (a stretch where the tracker lost the hand still gives a frame: the poses need the
+// whole sweep). A video without any motion is cut by frame count instead.
 std::vector<int> choose_frames(const std::vector<FrameScore>& scores, const VideoOptions& options);
 
 struct TakenFrame {

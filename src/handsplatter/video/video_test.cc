@@ -98,19 +98,24 @@ TEST(ChooseFrames, APauseGivesNoRunOfDuplicates) {
   EXPECT_GE(chosen.size(), 9u);
 }
 
-TEST(ChooseFrames, NeverTakesAFrameWithoutTheHandOrTooBlurred) {
+TEST(ChooseFrames, PrefersTheHandNeverTakesABlurredFrameAndCoversTheWholeSweep) {
   VideoOptions o;
   o.frames = 8;
   auto s = steady(160);
   for (int i = 0; i < 160; ++i) {
-    if (i % 3 == 0) s[i].hand = false;
+    if (i % 3 == 0) s[i] = {1.0, false, 0.1};  // the sharpest, but the tracker lost the hand
     if (i % 3 == 1) s[i].blur = 0.9;
     if (i % 3 == 2) s[i].blur = 0.3;
   }
-  const auto chosen = choose_frames(s, o);
+  auto chosen = choose_frames(s, o);
   EXPECT_EQ(chosen.size(), 8u);
   for (int i : chosen) EXPECT_EQ(i % 3, 2) << i;
+  // Where no frame of a stretch has the hand, its sharpest frame still keeps the sweep whole.
   for (auto& f : s) f.hand = false;
+  chosen = choose_frames(s, o);
+  EXPECT_EQ(chosen.size(), 8u);
+  for (int i : chosen) EXPECT_EQ(i % 3, 0) << i;
+  for (auto& f : s) f.blur = 0.95;
   EXPECT_TRUE(choose_frames(s, o).empty());
 }
 
