@@ -132,7 +132,7 @@ void video_section(std::ostringstream& out, const json& result) {
       << kWidth - 40 << "\" y=\"" << kHeight + 12 << "\" font-size=\"11\">" << fixed(v.duration_s, 1)
       << " s</text>\n</svg>\n";
   if (!v.hand_absent.empty()) {
-    out << "<p class=\"note\">Red: stretches in which the hand was not found; no frame was taken there.</p>\n";
+    out << "<p class=\"note\">Red: stretches in which the hand was not found; a frame taken there serves the camera poses, its hand is recovered from the neighbouring views.</p>\n";
   }
   out << "<details><summary>The " << v.frames.size() << " frames taken</summary>\n<table>\n"
       << "<tr><th>frame</th><th>time (s)</th><th>blur</th></tr>\n";
