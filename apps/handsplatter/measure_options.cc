@@ -8,7 +8,7 @@ namespace hs::cli {
 
 void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
   MeasureOptions& o = a.options;
-  cmd.add_option("--subject", o.subject, "Subject id for the CSV (default: the folder's name, or its parent's for a folder called images)");
+  cmd.add_option("--subject", o.subject, "Subject id for the CSV (default: the folder's name, or its parent's for a folder called images; a video's file name)");
   cmd.add_option("--hand", a.hand, "left or right (default: MediaPipe's vote over the views)")
       ->check(CLI::IsMember({"left", "right"}));
   cmd.add_option("--max-size", o.max_size, "Long side of the working images, px")
@@ -16,10 +16,10 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
 
   auto* video = "Video (when the input is a video file)";
   cmd.add_option("--video-frames", o.video.frames,
-                 "Frames to take, spread over the sweep, each the sharpest of its stretch with the hand in view")
+                 "Frames to take, spread over the sweep, each the sharpest of its stretch (one with the hand in view where there is one)")
       ->group(video)->check(CLI::Range(3, 200))->capture_default_str();
   cmd.add_option("--video-min-frames", o.video.min_frames,
-                 "Fewest usable frames (sharp, the hand in view) to go on with")
+                 "Fewest sharp frames to go on with")
       ->group(video)->check(CLI::Range(3, 200))->capture_default_str();
   cmd.add_option("--video-max-blur", o.video.max_blur,
                  "Never take a frame whose hand is blurrier than this (0 sharp .. 1, Crete-Roffet's measure)")

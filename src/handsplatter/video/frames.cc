@@ -245,8 +245,8 @@ TakenFrames take_frames(const std::filesystem::path& video, const std::filesyste
   if (static_cast<int>(chosen.size()) < options.min_frames) {
     char blur[16];
     std::snprintf(blur, sizeof blur, "%.2f", taken.median_blur);
-    throw Error("only " + std::to_string(chosen.size()) + " frames are sharp enough with the hand in "
-                    "view (" + std::to_string(options.min_frames) + " needed; the hand's median blur is " +
+    throw Error("only " + std::to_string(chosen.size()) + " frames are sharp enough (" +
+                    std::to_string(options.min_frames) + " needed; the hand's median blur is " +
                     blur + ", the limit " + std::to_string(options.max_blur).substr(0, 4) +
                     "): film more slowly, in more light, or with the phone steadier",
                 video.string());
