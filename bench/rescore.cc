@@ -17,6 +17,7 @@
 #include <string>
 #include <vector>
 
+#include "bench_main.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/numeric.h"
 #include "handsplatter/pipeline/angle_rows.h"
@@ -112,13 +113,4 @@ int run(int argc, char** argv) {
 
 }  // namespace
 
-int main(int argc, char** argv) {
-  try {
-    return run(argc, argv);
-  } catch (const hs::Error& e) {
-    std::fprintf(stderr, "bench_rescore: %s: %s\n", e.what_part().c_str(), e.where().c_str());
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "bench_rescore: %s\n", e.what());
-  }
-  return 1;
-}
+int main(int argc, char** argv) { return hs::bench::bench_main("bench_rescore", run, argc, argv); }

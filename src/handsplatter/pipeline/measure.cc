@@ -169,8 +169,7 @@ void skip_stage(RunState& s, const std::string& name, const std::string& why) {
 }
 
 // ---- images -------------------------------------------------------------------------------
-void stage_images(RunState& s, const std::filesystem::path& photos, const MeasureOptions& o) {
-  const bool video = is_video_input(photos);
+void stage_images(RunState& s, const std::filesystem::path& photos, bool video, const MeasureOptions& o) {
   const bool reused = run_stage(s, "images", [&](const std::filesystem::path& dir) -> json {
     if (!video) {
       s.photos = ingest_photos(photos, dir, o.max_size);
@@ -469,8 +468,8 @@ Handedness decide_handedness(const RunState& s, const MeasureOptions& o) {
 
 // The photo folder's name, or its parent's when it is called "images" (SUBJECT/images, the
 // layout COLMAP and nerfstudio use), so that a subject is not called "images".
-std::string default_subject(const std::filesystem::path& photos) {
-  if (is_video_input(photos)) return photos.stem().string();
+std::string default_subject(const std::filesystem::path& photos, bool video) {
+  if (video) return photos.stem().string();
   const std::string name = photos.filename().string();
   if (name == "images" && photos.has_parent_path() && !photos.parent_path().filename().empty()) {
     return photos.parent_path().filename().string();
@@ -507,7 +506,7 @@ json row_json(const MeasuredAngle& r) {
 json stage_results(RunState& s, const MeasureOptions& o, const std::filesystem::path& photos) {
   const std::unique_ptr<DensityField> field = cloud_density(s.joint);
   const Handedness handedness = decide_handedness(s, o);
-  const std::string subject = o.subject.empty() ? default_subject(photos) : o.subject;
+  const std::string subject = o.subject.empty() ? default_subject(photos, s.video.has_value()) : o.subject;
 
   std::vector<MeasuredAngle> all_rows, default_rows;
   json estimates = json::object();
@@ -576,16 +575,17 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   options.check();
   const auto photos_abs = std::filesystem::weakly_canonical(photos);
   const auto out_abs = std::filesystem::weakly_canonical(out);
+  const bool video = is_video_input(photos_abs);
   // Never write into the user's photos: refuse an output inside (or equal to) the photo folder.
   const auto rel = out_abs.lexically_relative(photos_abs);
   if (!rel.empty() && *rel.begin() != "..") {
-    throw UsageError(is_video_input(photos_abs) ? "the output folder must not be the video"
+    throw UsageError(video ? "the output folder must not be the video"
                                                 : "the output folder must not be inside the photo folder",
                      out.string());
   }
   RunState s(out_abs);
   std::vector<std::filesystem::path> candidates;
-  if (is_video_input(photos_abs)) {
+  if (video) {
     candidates.push_back(photos_abs);
   } else {
     for (const auto& p : candidate_photos(photos_abs)) {
@@ -598,7 +598,7 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
     stage();
     s.timings[name] = seconds_since(start);
   };
-  timed("images", [&] { stage_images(s, photos_abs, options); });
+  timed("images", [&] { stage_images(s, photos_abs, video, options); });
   timed("poses", [&] { stage_poses(s, options); });
   timed("landmarks", [&] { stage_landmarks(s, options); });
   timed("masks", [&] { stage_masks(s, options); });

@@ -55,8 +55,8 @@ class ColmapSession {
 
   // Runs one COLMAP command; a failure is an hs::Error quoting the log, except, when
   // `may_find_nothing`, COLMAP's own "failed" exit (1, not a signal) of a mapper that found no
-  // initial pair: then false, and the caller's retries go on.
-  bool step(const std::string& command, std::vector<std::string> args, bool may_find_nothing = false) {
+  // initial pair: a warning, and the caller's retries go on from the models there are.
+  void step(const std::string& command, std::vector<std::string> args, bool may_find_nothing = false) {
     log_verbose("colmap " + command);
     {
       std::ofstream log(log_, std::ios::app);
@@ -76,7 +76,7 @@ class ColmapSession {
     }
     if (result.exit_code == 1 && may_find_nothing) {
       log_warning("colmap " + command + " built no model (" + tail_of_file(log_, 1) + ")");
-      return false;
+      return;
     }
     if (result.exit_code != 0) {
       throw Error("colmap " + command + " failed with exit code " +
@@ -84,7 +84,6 @@ class ColmapSession {
                       tail_of_file(log_, 8),
                   log_.string());
     }
-    return true;
   }
 
   const std::filesystem::path& log() const { return log_; }
