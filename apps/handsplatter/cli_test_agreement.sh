@@ -31,6 +31,17 @@ check "agreement: --ci approx" 0 "$bin" agreement --reference "$agreement_dir/re
   --measured "$agreement_dir/meas.csv" --ci approx
 grep -q "approximate (Bland & Altman 1999)" /tmp/hs_cli_out.$$ || { echo "FAIL: --ci approx not stated"; fail=1; }
 
+# The measured table excludes one of S1's joints: unbalanced, so the two estimators differ.
+check "agreement: --repeated zou2013" 0 "$bin" agreement --reference "$agreement_dir/ref.csv" \
+  --measured "$agreement_dir/meas.csv" --repeated zou2013 --csv "$agreement_dir/out/z.csv"
+grep -q "estimator zou2013: Zou 2013" /tmp/hs_cli_out.$$ || { echo "FAIL: zou2013 not named"; fail=1; }
+awk -F, 'NR > 1 && $NF != "zou2013" { bad = 1 } END { exit bad }' "$agreement_dir/out/z.csv" ||
+  { echo "FAIL: the CSV does not name zou2013 on every row"; fail=1; }
+[[ $(awk -F, 'NR == 2 { print $19 }' "$agreement_dir/out/z.csv") != $(awk -F, 'NR == 2 { print $19 }' "$agreement_dir/out/a.csv") ]] ||
+  { echo "FAIL: zou2013 and ba2007 gave the same bias on unbalanced data"; fail=1; }
+check "agreement: unknown --repeated is a usage error" 2 "$bin" agreement \
+  --reference "$agreement_dir/ref.csv" --measured "$agreement_dir/meas.csv" --repeated lmm
+
 printf 'subject,finger,joint,angle_deg\nS1,index,PIP,12\nS1,index,DIP,1o\n' >"$agreement_dir/bad.csv"
 check "agreement: malformed CSV is a runtime error" 1 "$bin" agreement \
   --reference "$agreement_dir/ref.csv" --measured "$agreement_dir/bad.csv"

@@ -32,6 +32,7 @@ struct AgreementArgs {
   std::filesystem::path measured;
   std::string by = "finger,joint";
   std::string ci = "exact";
+  std::string repeated = "ba2007";
   double agreement = 0.95;
   double confidence = 0.95;
   std::filesystem::path csv;
@@ -112,6 +113,7 @@ void run(const AgreementArgs& args) {
     options.loa.approx = stats::ApproxCi::kBlandAltman1986;
   }
   options.groupings = stats::parse_groupings(args.by);
+  options.repeated = stats::parse_estimator(args.repeated);
   options.check();
 
   const stats::AngleTable reference = stats::read_angle_table(args.reference);
@@ -154,6 +156,13 @@ void register_agreement(CLI::App& app) {
                   "2015), approx (Bland & Altman 1999) or approx1986 (their Lancet rule); CSV "
                   "and JSON hold exact and approximate")
       ->check(CLI::IsMember({"exact", "approx", "approx1986"}))
+      ->capture_default_str();
+  cmd->add_option("--repeated", args->repeated,
+                  "Estimator of the repeated-measures limits (the joints of a hand are not "
+                  "independent): ba2007 (Bland & Altman 2007, every pair weighted alike) or zou2013 "
+                  "(Zou 2013, every hand weighted alike; SimplyAgree's agree_nest). They differ "
+                  "when hands have different numbers of joints, e.g. after QC exclusions")
+      ->check(CLI::IsMember({"ba2007", "zou2013"}))
       ->capture_default_str();
   cmd->add_option("--agreement", args->agreement, "Share of differences inside the limits")
       ->capture_default_str();

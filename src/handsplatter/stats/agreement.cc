@@ -78,7 +78,7 @@ void AgreementOptions::check() const {
 }
 
 GroupResult analyse_group(Grouping grouping, std::string label, std::vector<MatchedPair> pairs,
-                          const LoaOptions& options) {
+                          const LoaOptions& options, RepeatedEstimator estimator) {
   GroupResult g;
   g.grouping = grouping;
   g.label = std::move(label);
@@ -86,17 +86,17 @@ GroupResult analyse_group(Grouping grouping, std::string label, std::vector<Matc
   std::vector<double> differences;
   std::vector<double> means;
   std::vector<double> ratings;  // [n, 2]: reference, measured
-  std::map<std::string, std::vector<double>> by_subject;
+  std::map<std::pair<std::string, std::string>, std::vector<double>> by_hand;
   for (const MatchedPair& p : g.pairs) {
     differences.push_back(p.difference());
     means.push_back(p.mean());
     ratings.insert(ratings.end(), {p.reference, p.measured});
-    by_subject[p.key.subject].push_back(p.difference());
+    by_hand[{p.key.subject, p.key.hand}].push_back(p.difference());
   }
   std::vector<std::vector<double>> clusters;
-  for (auto& [subject, d] : by_subject) clusters.push_back(std::move(d));
+  for (auto& [hand, d] : by_hand) clusters.push_back(std::move(d));
   g.loa = limits_of_agreement(differences, options);
-  g.repeated = repeated_limits_of_agreement(clusters, options);
+  g.repeated = repeated_limits_of_agreement(clusters, options, estimator);
   g.proportional = proportional_bias(means, differences, options.confidence);
   g.accuracy = accuracy(differences);
   g.icc = intraclass_correlation(ratings, 2, options.confidence);
@@ -107,7 +107,7 @@ AgreementReport analyse_agreement(Matching matching, const AgreementOptions& opt
   options.check();
   AgreementReport report;
   report.options = options;
-  report.groups.push_back(analyse_group(Grouping::kAll, "all", matching.pairs, options.loa));
+  report.groups.push_back(analyse_group(Grouping::kAll, "all", matching.pairs, options.loa, options.repeated));
   for (Grouping grouping : options.groupings) {
     std::map<std::pair<std::string, std::string>, std::vector<MatchedPair>, LabelOrder> split;
     for (const MatchedPair& p : matching.pairs) {
@@ -119,7 +119,7 @@ AgreementReport analyse_agreement(Matching matching, const AgreementOptions& opt
       const std::string label = key.first.empty()    ? key.second
                                 : key.second.empty() ? key.first
                                                      : key.first + " " + key.second;
-      report.groups.push_back(analyse_group(grouping, label, std::move(pairs), options.loa));
+      report.groups.push_back(analyse_group(grouping, label, std::move(pairs), options.loa, options.repeated));
     }
   }
   report.matching = std::move(matching);

@@ -6,7 +6,8 @@
 //   AgreementReport r = analyse_agreement(match_tables(ref, meas), options);
 //
 // Differences are measured - reference, in degrees. The repeated-measures limits treat the pairs
-// of one subject as correlated (several joints per subject, true value varies). ICCs treat each
+// of one hand as correlated (several joints per hand, true value varies), by either published
+// estimator (AgreementOptions::repeated). ICCs treat each
 // pair as one target rated by k = 2 raters (reference, measured). A future `sweep` computes one
 // Table I row per setting with limits_of_agreement(differences) directly.
 // Pure function; thread-safe.
@@ -32,6 +33,7 @@ std::vector<Grouping> parse_groupings(const std::string& list);
 
 struct AgreementOptions {
   LoaOptions loa;
+  RepeatedEstimator repeated = RepeatedEstimator::kBlandAltman2007;
   std::vector<Grouping> groupings = {Grouping::kFinger, Grouping::kJoint};
   void check() const;
 };
@@ -53,8 +55,11 @@ struct AgreementReport {
   std::vector<GroupResult> groups;  // groups[0] is "all"
 };
 
+// The repeated-measures limits cluster the pairs by subject and hand: the joints nested in one
+// hand.
 GroupResult analyse_group(Grouping grouping, std::string label, std::vector<MatchedPair> pairs,
-                          const LoaOptions& options);
+                          const LoaOptions& options,
+                          RepeatedEstimator estimator = RepeatedEstimator::kBlandAltman2007);
 AgreementReport analyse_agreement(Matching matching, const AgreementOptions& options);
 
 // Display rank of a finger or joint name (known names first, in anatomical order).

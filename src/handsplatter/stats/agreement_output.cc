@@ -153,8 +153,9 @@ std::string format_agreement_table(const AgreementReport& report, PrintedCi ci) 
              with_ci(g.icc.icc2, g.icc.icc2_ci, 3), with_ci(g.icc.icc3, g.icc.icc3_ci, 3)});
   }
   out << "Bland-Altman, pairs taken as independent (slope: difference on mean, OLS)\n" << ba.str();
-  out << "\nRepeated measures, several joints per subject (Bland & Altman 2007; Zou 2013 MOVER "
-         "intervals)\n"
+  out << "\nRepeated measures, several joints per hand (estimator " +
+             estimator_name(report.options.repeated) + ": " +
+             estimator_citation(report.options.repeated) + "; Zou 2013 MOVER intervals)\n"
       << rm.str();
   out << "\nError and reliability (ICC(2,1) absolute agreement, ICC(3,1) consistency; k = 2)\n"
       << err.str();
@@ -181,7 +182,7 @@ void write_agreement_csv(std::ostream& out, const AgreementReport& report) {
          "rm_subjects,rm_bias,rm_sd,rm_loa_lower,rm_loa_lower_ci_low,rm_loa_lower_ci_high,"
          "rm_loa_upper,rm_loa_upper_ci_low,rm_loa_upper_ci_high,slope,slope_ci_low,slope_ci_high,"
          "mae,rmse,within_5,within_10,icc2_1,icc2_1_ci_low,icc2_1_ci_high,icc3_1,icc3_1_ci_low,"
-         "icc3_1_ci_high\n";
+         "icc3_1_ci_high,rm_estimator\n";
   for (const GroupResult& g : report.groups) {
     const LimitsOfAgreement& l = g.loa;
     const RepeatedLimits& r = g.repeated;
@@ -219,7 +220,7 @@ void write_agreement_csv(std::ostream& out, const AgreementReport& report) {
                      g.icc.icc3_ci.upper}) {
       out << "," << exact_text(v);
     }
-    out << "\n";
+    out << "," << estimator_name(r.estimator) << "\n";
   }
 }
 
@@ -248,12 +249,15 @@ nlohmann::json agreement_json(const AgreementReport& report, PrintedCi ci) {
           {"lower_ci_approx", interval(l.lower_approx)},
           {"upper_ci_approx", interval(l.upper_approx)}}},
         {"repeated_measures",
-         {{"subjects", r.subjects},
+         {{"estimator", estimator_name(r.estimator)},
+          {"subjects", r.subjects},
           {"pairs", r.pairs},
           {"bias", number(r.bias)},
           {"bias_ci", interval(r.bias_ci)},
           {"ms_within", number(r.ms_within)},
           {"ms_between", number(r.ms_between)},
+          {"divisor", number(r.divisor)},
+          {"between", number(r.between)},
           {"sd", number(r.sd)},
           {"lower", number(r.lower)},
           {"upper", number(r.upper)},
@@ -301,6 +305,8 @@ nlohmann::json agreement_json(const AgreementReport& report, PrintedCi ci) {
       {"confidence_level", o.confidence},
       {"sd_multiplier", o.multiplier()},
       {"printed_ci", describe_ci(ci, o.approx)},
+      {"repeated_estimator", estimator_name(report.options.repeated)},
+      {"repeated_estimator_citation", estimator_citation(report.options.repeated)},
       {"matched_by_hand", report.matching.by_hand},
       {"pairs", report.matching.pairs.size()},
       {"matched", matched},

@@ -12,7 +12,7 @@
 namespace hs::stats {
 namespace {
 
-AgreementReport small_report() {
+AgreementReport small_report(RepeatedEstimator estimator = RepeatedEstimator::kBlandAltman2007) {
   std::istringstream ref(
       "subject,finger,joint,angle_deg\n"
       "a,index,PIP,10\na,index,DIP,20\nb,index,PIP,30\nb,index,DIP,40\nc,index,PIP,50\n"
@@ -23,6 +23,7 @@ AgreementReport small_report() {
       "c,thumb,IP,17\n");
   AgreementOptions options;
   options.groupings = {Grouping::kFinger};
+  options.repeated = estimator;
   return analyse_agreement(
       match_tables(read_angle_table(ref, "ref.csv"), read_angle_table(meas, "meas.csv")), options);
 }
@@ -94,6 +95,26 @@ TEST(AgreementOutput, JsonHasBothIntervalKindsAndNullForMissing) {
   ASSERT_EQ(j["matched"].size(), 6u);
   EXPECT_EQ(j["matched"][2]["difference"], 5.0);  // b index PIP: 35 - 30
   EXPECT_EQ(j["matched"][2]["measured_line"], 4);
+}
+
+// Subjects a and b have two pairs, c one in the index group: unbalanced, so the estimators differ,
+// and every output says which one it used.
+TEST(AgreementOutput, EveryOutputNamesTheRepeatedMeasuresEstimator) {
+  for (RepeatedEstimator e : {RepeatedEstimator::kBlandAltman2007, RepeatedEstimator::kZou2013}) {
+    const AgreementReport report = small_report(e);
+    const std::string name = estimator_name(e);
+    EXPECT_NE(format_agreement_table(report, PrintedCi::kExact).find("estimator " + name + ": "),
+              std::string::npos);
+    std::ostringstream csv;
+    write_agreement_csv(csv, report);
+    EXPECT_NE(csv.str().find(",rm_estimator\n"), std::string::npos);
+    EXPECT_NE(csv.str().find("," + name + "\n"), std::string::npos);
+    const nlohmann::json j = agreement_json(report, PrintedCi::kExact);
+    EXPECT_EQ(j["repeated_estimator"], name);
+    EXPECT_EQ(j["groups"][0]["repeated_measures"]["estimator"], name);
+  }
+  EXPECT_NE(small_report().groups[2].repeated.bias,
+            small_report(RepeatedEstimator::kZou2013).groups[2].repeated.bias);
 }
 
 TEST(AgreementOutput, FilesAreWritten) {

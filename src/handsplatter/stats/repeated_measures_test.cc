@@ -8,6 +8,7 @@
 #include <random>
 #include <vector>
 
+#include "handsplatter/core/error.h"
 #include "handsplatter/stats/distributions.h"
 
 namespace hs::stats {
@@ -57,7 +58,7 @@ TEST(RepeatedMeasures, ReproducesTheBlandAltman2007EjectionFractionExample) {
   ASSERT_EQ(r.pairs, 60u);
   EXPECT_NEAR(r.ms_within, 0.1707, 5e-5);
   EXPECT_NEAR(r.ms_between, 4.2091, 5e-5);
-  EXPECT_NEAR(r.lambda, 4.98, 5e-3);
+  EXPECT_NEAR(r.divisor, 4.98, 5e-3);
   EXPECT_NEAR(r.sd * r.sd, 0.9813, 5e-5);
   EXPECT_NEAR(r.sd, 0.99, 5e-3);
   EXPECT_NEAR(r.bias, 0.60, 5e-3);
@@ -108,19 +109,14 @@ const std::vector<RepsRow> kReps = {
 // LoA -2.153 / 3.562, SD 1.4581) come from an lme4 REML fit and one-sided outer CIs, which no
 // closed form here reproduces, so they are not tested.
 //
-// agree_nest (R/agree_nest.R) implements Zou 2013's "true value varies" estimator: bias = the
-// UNWEIGHTED mean of the subject mean differences, var(bias) = s_dbar^2 / n with a normal
-// quantile, total variance s_dbar^2 + (1 - 1/m_h) s_w^2 with m_h the harmonic mean of the m_i
-// (s_dbar^2: variance of the subject means, n - 1 df; s_w^2: pooled within-subject variance,
-// N - n df), MOVER on those two terms. repeated_limits_of_agreement instead uses Bland & Altman
-// 2007's ANOVA estimator (bias = mean of all N differences, t(n - 1) for its interval, divisor
-// lambda in place of m_h). The two agree for equal m_i (up to t vs z in the bias interval) but
-// not for these unbalanced data (bias 0.4383 vs 0.7101), so the agree_nest figures cannot be
-// expected of our limits. What is shared is tested against the published output: our bias is the
-// printed plain mean, and our residual mean square is Zou's s_w^2, checked by rebuilding
-// agree_nest's figures from it. Zou's paper's own example table was not reachable; none of its
-// numbers are used. Tolerances: half a unit of the last printed digit (5e-5).
-TEST(RepeatedMeasures, SharesItsWithinSubjectVarianceWithSimplyAgreeOnZouReps) {
+// agree_nest (R/agree_nest.R) implements Zou 2013's "true value varies" estimator, which
+// RepeatedEstimator::kZou2013 is: the published figures are expected of it directly. agree_nest's
+// TOST default makes each LoA interval one-sided 95%, i.e. our two-sided 90% interval; its bias
+// interval is two-sided 95%. Bland & Altman 2007's estimator (the default) weights every pair
+// instead of every subject, and on these unbalanced data gives the plain mean, 0.4383. Zou's
+// paper's own example table was not reachable; none of its numbers are used. Tolerances: half a
+// unit of the last printed digit (5e-5).
+std::vector<std::vector<double>> reps_by_subject() {
   std::map<int, std::vector<double>> grouped;
   for (const RepsRow& row : kReps) {
     if (std::isnan(row.x) || std::isnan(row.y)) continue;
@@ -128,59 +124,61 @@ TEST(RepeatedMeasures, SharesItsWithinSubjectVarianceWithSimplyAgreeOnZouReps) {
   }
   std::vector<std::vector<double>> by_subject;
   for (auto& [id, d] : grouped) by_subject.push_back(std::move(d));
+  return by_subject;
+}
 
+TEST(RepeatedMeasures, Zou2013ReproducesSimplyAgreeAgreeNestOnReps) {
+  const auto by_subject = reps_by_subject();
   LoaOptions options;
   options.agreement = 0.8;
-  const RepeatedLimits r = repeated_limits_of_agreement(by_subject, options);
+  const RepeatedLimits r =
+      repeated_limits_of_agreement(by_subject, options, RepeatedEstimator::kZou2013);
   ASSERT_EQ(r.subjects, 4u);
   ASSERT_EQ(r.pairs, 18u);
-  EXPECT_NEAR(r.bias, 0.4383, 5e-5);  // agree_test / agreement_limit (simple): Bias 0.4383
+  EXPECT_EQ(r.estimator, RepeatedEstimator::kZou2013);
+  EXPECT_NEAR(r.divisor, 4.0 / (1.0 / 4 + 1.0 / 3 + 1.0 / 6 + 1.0 / 5), 1e-12);
+  EXPECT_NEAR(r.bias, 0.7101, 5e-5);
+  EXPECT_NEAR(r.bias_ci.lower, -0.6824, 5e-5);
+  EXPECT_NEAR(r.bias_ci.upper, 2.1026, 5e-5);
+  EXPECT_NEAR(r.lower, -1.1626, 5e-5);
+  EXPECT_NEAR(r.upper, 2.5828, 5e-5);
 
-  // agree_nest's arithmetic, fed with our residual mean square as its pooled s_w^2.
-  const double n = static_cast<double>(by_subject.size());
-  const double n_total = static_cast<double>(r.pairs);
-  std::vector<double> means;
-  double inverse_m = 0.0;
-  for (const std::vector<double>& d : by_subject) {
-    double sum = 0.0;
-    for (double v : d) sum += v;
-    means.push_back(sum / static_cast<double>(d.size()));
-    inverse_m += 1.0 / static_cast<double>(d.size());
+  options.confidence = 0.90;  // each LoA bound one-sided 95%, as TOST
+  const RepeatedLimits tost =
+      repeated_limits_of_agreement(by_subject, options, RepeatedEstimator::kZou2013);
+  EXPECT_NEAR(tost.lower_ci.lower, -4.8172, 5e-5);
+  EXPECT_NEAR(tost.lower_ci.upper, 0.1811, 5e-5);
+  EXPECT_NEAR(tost.upper_ci.lower, 1.2390, 5e-5);
+  EXPECT_NEAR(tost.upper_ci.upper, 6.2374, 5e-5);
+
+  const RepeatedLimits ba = repeated_limits_of_agreement(by_subject, options);
+  EXPECT_NEAR(ba.bias, 0.4383, 5e-5);  // agree_test / agreement_limit (simple): Bias 0.4383
+  EXPECT_DOUBLE_EQ(ba.ms_within, r.ms_within);  // Zou's s_w^2 is the ANOVA's residual
+}
+
+// With as many pairs per subject the two estimators are one: lambda = m_h = m, the mean of the
+// means is the grand mean, and MSB / m is the variance of the subject means. Only the bias
+// interval's quantile differs: t(n - 1) for Bland & Altman, normal for Zou, on the same SE.
+TEST(RepeatedMeasures, EstimatorsAgreeOnBalancedData) {
+  const std::vector<std::vector<double>> balanced = {
+      {1.0, 2.5, 0.5}, {3.0, 2.0, 4.5}, {-1.0, 0.0, 0.5}, {2.0, 2.0, 3.5}, {0.0, 1.5, -0.5}};
+  const RepeatedLimits ba = repeated_limits_of_agreement(balanced);
+  const RepeatedLimits zou =
+      repeated_limits_of_agreement(balanced, {}, RepeatedEstimator::kZou2013);
+  EXPECT_NEAR(ba.divisor, 3.0, 1e-12);
+  EXPECT_NEAR(zou.divisor, 3.0, 1e-12);
+  EXPECT_NEAR(ba.bias, zou.bias, 1e-12);
+  EXPECT_NEAR(ba.between, zou.between, 1e-12);
+  EXPECT_NEAR(ba.sd, zou.sd, 1e-12);
+  EXPECT_NEAR((ba.bias_ci.upper - ba.bias) / students_t_quantile(0.975, 4.0),
+              (zou.bias_ci.upper - zou.bias) / normal_quantile(0.975), 1e-12);
+}
+
+TEST(RepeatedMeasures, EstimatorNamesRoundTrip) {
+  for (RepeatedEstimator e : {RepeatedEstimator::kBlandAltman2007, RepeatedEstimator::kZou2013}) {
+    EXPECT_EQ(parse_estimator(estimator_name(e)), e);
   }
-  double d_bar = 0.0;
-  for (double m : means) d_bar += m / n;
-  double s2_dbar = 0.0;
-  for (double m : means) s2_dbar += (m - d_bar) * (m - d_bar) / (n - 1.0);
-  const double m_h = n / inverse_m;
-  const double within = (1.0 - 1.0 / m_h) * r.ms_within;
-  const double var_total = s2_dbar + within;
-  const double z_agree = normal_quantile(0.9);
-  const double z_bias = normal_quantile(0.975);
-  const double z_loa = normal_quantile(0.95);  // TOST: one-sided 95% per LoA bound
-  const double df_b = n - 1.0;
-  const double df_w = n_total - n;
-  const double var_low =
-      var_total - std::hypot(s2_dbar * (1.0 - df_b / chi_squared_quantile(0.95, df_b)),
-                             within * (1.0 - df_w / chi_squared_quantile(0.95, df_w)));
-  const double var_high =
-      var_total + std::hypot(s2_dbar * (df_b / chi_squared_quantile(0.05, df_b) - 1.0),
-                             within * (df_w / chi_squared_quantile(0.05, df_w) - 1.0));
-  const double sd = std::sqrt(var_total);
-  const double lme = std::hypot(z_loa * std::sqrt(s2_dbar / n),
-                                z_agree * (std::sqrt(var_high) - sd));
-  const double rme = std::hypot(z_loa * std::sqrt(s2_dbar / n),
-                                z_agree * (sd - std::sqrt(var_low)));
-  const double lower = d_bar - z_agree * sd;
-  const double upper = d_bar + z_agree * sd;
-  EXPECT_NEAR(d_bar, 0.7101, 5e-5);
-  EXPECT_NEAR(d_bar - z_bias * std::sqrt(s2_dbar / n), -0.6824, 5e-5);
-  EXPECT_NEAR(d_bar + z_bias * std::sqrt(s2_dbar / n), 2.1026, 5e-5);
-  EXPECT_NEAR(lower, -1.1626, 5e-5);
-  EXPECT_NEAR(lower - lme, -4.8172, 5e-5);
-  EXPECT_NEAR(lower + rme, 0.1811, 5e-5);
-  EXPECT_NEAR(upper, 2.5828, 5e-5);
-  EXPECT_NEAR(upper - rme, 1.2390, 5e-5);
-  EXPECT_NEAR(upper + lme, 6.2374, 5e-5);
+  EXPECT_THROW(parse_estimator("zou"), UsageError);
 }
 
 // With one pair per subject the ANOVA degenerates (lambda = 1, no within-subject term) and the
@@ -192,7 +190,7 @@ TEST(RepeatedMeasures, OnePairPerSubjectReducesToTheSingleSampleMover) {
   for (double v : d) by_subject.push_back({v});
   const RepeatedLimits r = repeated_limits_of_agreement(by_subject);
   const LimitsOfAgreement simple = limits_of_agreement(d);
-  EXPECT_NEAR(r.lambda, 1.0, 1e-12);
+  EXPECT_NEAR(r.divisor, 1.0, 1e-12);
   EXPECT_NEAR(r.sd, simple.sd, 1e-12);
   EXPECT_NEAR(r.bias_ci.lower, simple.bias_ci.lower, 1e-12);
   const double n = 10.0;
@@ -208,7 +206,9 @@ TEST(RepeatedMeasures, OnePairPerSubjectReducesToTheSingleSampleMover) {
 // Coverage by simulation (fixed seed), the check Zou 2013 makes of MOVER: 15 subjects with 2-6
 // pairs each, between-subject SD 3 and within-subject SD 2. MOVER is approximate; Zou reports
 // coverage close to nominal for such designs. 2000 draws: binomial SE 0.005, band 0.95 -/+ 0.02.
-TEST(RepeatedMeasures, MoverIntervalCoversTheTrueLimit) {
+class MoverCoverage : public ::testing::TestWithParam<RepeatedEstimator> {};
+
+TEST_P(MoverCoverage, IntervalCoversTheTrueLimit) {
   std::mt19937 rng(2013);
   std::normal_distribution<double> between(1.0, 3.0);
   std::normal_distribution<double> within(0.0, 2.0);
@@ -225,13 +225,17 @@ TEST(RepeatedMeasures, MoverIntervalCoversTheTrueLimit) {
       const int m = pairs(rng);
       for (int j = 0; j < m; ++j) subject.push_back(offset + within(rng));
     }
-    const RepeatedLimits r = repeated_limits_of_agreement(by_subject);
+    const RepeatedLimits r = repeated_limits_of_agreement(by_subject, {}, GetParam());
     upper_hits += r.upper_ci.lower <= true_upper && true_upper <= r.upper_ci.upper;
     lower_hits += r.lower_ci.lower <= true_lower && true_lower <= r.lower_ci.upper;
   }
   EXPECT_NEAR(upper_hits / static_cast<double>(trials), 0.95, 0.02);
   EXPECT_NEAR(lower_hits / static_cast<double>(trials), 0.95, 0.02);
 }
+
+INSTANTIATE_TEST_SUITE_P(BothEstimators, MoverCoverage,
+                         ::testing::Values(RepeatedEstimator::kBlandAltman2007,
+                                           RepeatedEstimator::kZou2013));
 
 TEST(RepeatedMeasures, OneSubjectHasNoSpread) {
   const std::vector<std::vector<double>> one = {{1.0, 2.0, 3.0}};
