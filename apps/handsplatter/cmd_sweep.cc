@@ -14,6 +14,7 @@
 
 #include "commands.h"
 #include "handsplatter/core/error.h"
+#include "handsplatter/core/file_util.h"
 #include "handsplatter/core/log.h"
 #include "handsplatter/pipeline/joint_inputs.h"
 #include "handsplatter/stats/angle_table.h"
@@ -30,6 +31,7 @@ struct SweepArgs {
   std::vector<int> iterations = {10, 15, 20};
   std::string triangulation = "paper";
   std::string definition = "paper";
+  std::string csv;
 };
 
 struct Subject {
@@ -126,6 +128,17 @@ void run_sweep(const SweepArgs& args) {
                 rows[i].iterations.c_str(), l.n, l.bias, l.upper, l.lower, l.upper - l.lower,
                 i == best ? "  <- narrowest limits" : "");
   }
+  if (!args.csv.empty()) {
+    write_file_atomic(args.csv, [&](std::ostream& out) {
+      out << "radius,iterations,n,bias,upper_loa,lower_loa,range,narrowest\n";
+      for (std::size_t i = 0; i < rows.size(); ++i) {
+        const auto& l = rows[i].loa;
+        out << rows[i].radius << "," << rows[i].iterations << "," << l.n << "," << l.bias << ","
+            << l.upper << "," << l.lower << "," << l.upper - l.lower << ","
+            << (i == best ? "yes" : "no") << "\n";
+      }
+    });
+  }
 }
 
 }  // namespace
@@ -147,6 +160,7 @@ void register_sweep(CLI::App& app) {
       ->check(CLI::IsMember({"paper", "robust"}))->capture_default_str();
   cmd->add_option("--definition", args->definition, "Angle definition: paper or anatomical")
       ->check(CLI::IsMember({"paper", "anatomical"}))->capture_default_str();
+  cmd->add_option("--csv", args->csv, "Also write the table to this CSV file (one row a setting)");
   cmd->callback([args] { run_sweep(*args); });
 }
 

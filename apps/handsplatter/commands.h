@@ -9,6 +9,7 @@ namespace hs::cli {
 
 void register_demo(CLI::App& app);
 void register_measure(CLI::App& app);
+void register_study(CLI::App& app);  // study and study-page
 void register_sweep(CLI::App& app);
 void register_landmarks(CLI::App& app);
 void register_agreement(CLI::App& app);

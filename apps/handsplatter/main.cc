@@ -42,6 +42,7 @@ int main(int argc, char** argv) {
   });
   hs::cli::register_demo(app);
   hs::cli::register_measure(app);
+  hs::cli::register_study(app);  // and study-page
   hs::cli::register_sweep(app);
   hs::cli::register_landmarks(app);
   hs::cli::register_agreement(app);

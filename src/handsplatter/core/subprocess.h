@@ -20,7 +20,8 @@ struct ProcessResult {
   bool timed_out = false; // it ran past the time limit and was stopped (SIGTERM, then SIGKILL)
 };
 
-// Runs argv[0] (looked up on $PATH) with stdout and stderr appended to `log`, with `extra_env`
+// Runs argv[0] (looked up on $PATH) with stdout and stderr appended to `log` (an empty `log`:
+// they stay ours, for a tool whose progress the user watches), with `extra_env`
 // added to the environment, and waits for it, at most `timeout_s` seconds when given. Never
 // throws for a failing program: the caller decides what a failure means. The program stays in
 // our process group, so a Ctrl-C in the terminal stops it with us.

@@ -507,6 +507,7 @@ void write_cohort(const CohortOptions& c, const CaptureOptions& base, const fs::
   }
   clinical.push_back("rest");
   std::vector<AngleRow> all;
+  std::string manifest = "subject,hand,photos\n";  // the cohort as a study (`handsplatter study`)
   const bool child = c.anatomy == "child";
   for (int i = 0; i < c.n; ++i) {
     if (i % 6 == 0) std::shuffle(tones.begin(), tones.end(), rng);
@@ -532,9 +533,12 @@ void write_cohort(const CohortOptions& c, const CaptureOptions& base, const fs::
       }
       const std::vector<AngleRow> rows = write_capture(take, staged.path() / take.subject);
       all.insert(all.end(), rows.begin(), rows.end());
+      manifest += take.subject + "," + std::string(handedness_name(take.hand)) + "," + take.subject +
+                  "/" + (take.video.empty() ? std::string("images") : take.video) + "\n";
     }
   }
   write_text_atomic(staged.path() / "truth_angles.csv", angles_csv(all));
+  write_text_atomic(staged.path() / "study.csv", manifest);
   staged.commit();
 }
 

@@ -92,8 +92,8 @@ struct CohortOptions {
 };
 
 // `n` subjects DIR/subject_01 ... with varied size, anatomy, skin tone, hand and pose (`base`'s
-// pose spread around each pose's definition), and DIR/truth_angles.csv with every subject's
-// rows. `base` supplies views, size, realism and render settings. Written under a temporary name
+// pose spread around each pose's definition), DIR/truth_angles.csv with every subject's
+// rows, and DIR/study.csv, the cohort as a study manifest (subject,hand,photos). `base` supplies views, size, realism and render settings. Written under a temporary name
 // and renamed when complete, like one capture.
 void write_cohort(const CohortOptions& cohort, const CaptureOptions& base,
                   const std::filesystem::path& dir);

@@ -1,0 +1,17 @@
+# Snakemake's own SLURM executor (Snakemake >= 7.19): every hand becomes one sbatch job.
+#   handsplatter study STUDY --out OUT --profile workflow/profiles/slurm
+# Set your partition and account below (or on the command line: -- --default-resources
+# slurm_partition=... slurm_account=...). Resources per hand come from the measure rule
+# (mem_mb, runtime in minutes); threads per hand from set-threads.
+slurm: true
+jobs: 50
+latency-wait: 60
+rerun-incomplete: true
+keep-going: true
+set-threads:
+  - measure=4
+default-resources:
+  - slurm_partition=main
+  - slurm_account=handsplatter
+  - mem_mb=2000
+  - runtime=30
