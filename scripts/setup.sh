@@ -20,7 +20,7 @@ packages=(
   libeigen3-dev libopencv-dev libembree-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
   libboost-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libnanoflann-dev
   libexiv2-dev
-  colmap ffmpeg imagemagick chromium clang libclang-rt-14-dev nodejs npm
+  colmap ffmpeg snakemake imagemagick chromium clang libclang-rt-14-dev nodejs npm
 )
 
 install_packages() {

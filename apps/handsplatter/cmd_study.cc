@@ -134,22 +134,25 @@ void run_study(const StudyArgs& args) {
   argv.insert(argv.end(), args.snakemake_args.begin(), args.snakemake_args.end());
   const ProcessResult result = run_process(argv, {});
   if (!result.started) throw Error("snakemake could not be started", snakemake->string());
-  if (result.exit_code != 0) {
-    throw Error("the study workflow failed (Snakemake's messages above; each hand's log in "
-                "logs/measure/)",
-                args.out.string());
-  }
-  if (args.dry_run) return;
+  if (args.dry_run && result.exit_code == 0) return;
   std::size_t failed = 0;
+  std::size_t done = 0;
   for (const study::StudyHand& h : hands) {
-    const study::HandOutcome o =
-        study::read_outcome(args.out / study::hand_workspace(h) / "outcome.json");
+    const fs::path path = args.out / study::hand_workspace(h) / "outcome.json";
+    if (!fs::exists(path, ec)) continue;
+    const study::HandOutcome o = study::read_outcome(path);
+    ++done;
     if (o.status != "measured") {
       ++failed;
       log_warning(h.subject + " " + h.hand + " could not be measured: " + o.error);
     }
   }
-  std::cout << hands.size() - failed << " of " << hands.size() << " hands measured; "
+  if (result.exit_code != 0) {
+    throw Error("the study workflow failed (Snakemake's messages above; each hand's log in "
+                "logs/measure/)",
+                args.out.string());
+  }
+  std::cout << done - failed << " of " << hands.size() << " hands measured; "
             << (args.out / "study.html").string() << "\n";
 }
 

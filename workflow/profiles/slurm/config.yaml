@@ -5,6 +5,8 @@
 # (mem_mb, runtime in minutes); threads per hand from set-threads.
 slurm: true
 jobs: 50
+# Under a cluster, cores is the most one job may ask for (and what a dry run shows).
+cores: 64
 latency-wait: 60
 rerun-incomplete: true
 keep-going: true
