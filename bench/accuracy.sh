@@ -13,7 +13,9 @@
 # only one of anatomy, handheld, phone, tremor, setting; OUT/factors/F/ like OUT itself.
 #
 # OUT/cohort      the rendered cohort (reused when it is already there)
-# OUT/measure/S   one `measure` workspace per subject (re-runs reuse every unchanged stage)
+# OUT/study       the study workflow's output (`handsplatter study`): OUT/study/hands/S/HAND one
+#                 `measure` workspace per subject, the cohort's table, agreement, Table I, study.html;
+#                 re-runs redo only what changed ($CORES hands at once, default all cores)
 # OUT/methods/M   per method (triangulation+refinement+definition): the cohort's angles, the
 #                 agreement report (.txt) and its statistics (.agreement.csv)
 # OUT/poses/      the same per pose of the cohort (rest, random, hyperextended) for three methods
@@ -35,6 +37,7 @@ usage() {
 [[ $# -ge 1 ]] || usage
 OUT=$1; shift
 N=20 SEED=7 SIZE=960x720 SAMPLES=3 REALISM=clinic ANATOMY=random MIX=clinical FACTORS=0
+CORES=${CORES:-$(nproc)}
 while [[ $# -gt 0 ]]; do
   case $1 in
     --n) N=$2; shift 2 ;;
@@ -49,9 +52,10 @@ while [[ $# -gt 0 ]]; do
     *) usage ;;
   esac
 done
-# --splats: the benchmark scores every method, the paper's and the cloud refinements too (the
-# default method's angles are the same with and without them: measure_test checks it).
-MEASURE_ARGS=(--splats "$@")
+# The study measures with --splats (its Table I sweep needs the cloud), so every method is scored,
+# the paper's and the cloud refinements too (the default method's angles are the same with and
+# without them: measure_test checks it).
+MEASURE_ARGS=("$@")
 [[ -x $HS ]] || { echo "accuracy.sh: $HS not found (build first: bash scripts/setup.sh)" >&2; exit 1; }
 
 # render DIR N REALISM ANATOMY: the cohort, unless it is already complete.
@@ -62,30 +66,35 @@ render() {
     --anatomy "$4" --mix "$MIX" --out "$1"
 }
 
-# measure_all COHORT OUTDIR: every subject's photos through `measure` (re-runs reuse every
-# unchanged stage); failures to OUTDIR/failures.txt, registered views to OUTDIR/registered.csv.
+# measure_all COHORT OUTDIR: the cohort (its study.csv) through the study workflow into
+# OUTDIR/study (`handsplatter study`: resumable, only what changed is redone), scored against the
+# truth; hands that failed to OUTDIR/failures.txt, registered views to OUTDIR/registered.csv.
 measure_all() {
-  local cohort=$1 out=$2 subject_dir name hand
-  mkdir -p "$out/measure"
-  : > "$out/failures.txt"
-  echo "subject,registered,views" > "$out/registered.csv"
-  for subject_dir in "$cohort"/subject_*/; do
-    name=$(basename "$subject_dir")
-    hand=$(grep -o '"hand": *"[a-z]*"' "$subject_dir/truth/capture.json" | head -1 | grep -o 'left\|right')
-    echo "== $name ($hand hand)"
-    if ! "$HS" measure "$subject_dir/images" --out "$out/measure/$name" --subject "$name" --hand "$hand" \
-         "${MEASURE_ARGS[@]}"; then
-      echo "$name: measure failed (see $out/measure/$name)" | tee -a "$out/failures.txt"
-    fi
-    python3 - "$out/measure/$name/result.json" "$name" "$(ls "$subject_dir/images" | wc -l)" >> "$out/registered.csv" <<'PY'
-import json, sys
-try:
-    poses = json.load(open(sys.argv[1]))["stages"]["poses"]
-    print(f"{sys.argv[2]},{poses['registered']},{poses['total']}")
-except (OSError, KeyError, ValueError):
-    print(f"{sys.argv[2]},0,{sys.argv[3]}")
+  local cohort=$1 out=$2
+  "$HS" study "$cohort/study.csv" --out "$out/study" --reference "$cohort/truth_angles.csv" \
+    --cores "$CORES" --measure "${MEASURE_ARGS[*]}" ||
+    echo "accuracy.sh: the study workflow reported a failure (see above); scoring what finished" >&2
+  python3 - "$out" "$cohort" <<'PY'
+import csv, json, os, sys
+out, cohort = sys.argv[1], sys.argv[2]
+with open(os.path.join(out, "failures.txt"), "w") as failures, \
+     open(os.path.join(out, "registered.csv"), "w") as registered:
+    registered.write("subject,registered,views\n")
+    for h in csv.DictReader(open(os.path.join(cohort, "study.csv"))):
+        ws = os.path.join(out, "study", "hands", h["subject"], h["hand"])
+        views = len(os.listdir(os.path.join(cohort, h["photos"])))
+        try:
+            outcome = json.load(open(os.path.join(ws, "outcome.json")))
+        except (OSError, ValueError):
+            outcome = {"status": "not run", "error": "the workflow did not reach it"}
+        if outcome["status"] != "measured":
+            failures.write(f"{h['subject']}: {outcome['error']}\n")
+        try:
+            poses = json.load(open(os.path.join(ws, "result.json")))["stages"]["poses"]
+            registered.write(f"{h['subject']},{poses['registered']},{poses['total']}\n")
+        except (OSError, KeyError, ValueError):
+            registered.write(f"{h['subject']},0,{views}\n")
 PY
-  done
 }
 
 # registration OUTDIR: one line on the registered views.
@@ -105,11 +114,8 @@ if ((FACTORS > 0)); then
       *) render "$dir/cohort" "$FACTORS" "$factor" default ;;
     esac
     measure_all "$dir/cohort" "$dir"
-    shopt -s nullglob
-    tables=("$dir"/measure/*/angles.csv)
-    shopt -u nullglob
-    ((${#tables[@]} > 0)) || continue
-    awk 'NR == 1 || FNR > 1' "${tables[@]}" > "$dir/default.csv"
+    [[ -f $dir/study/cohort/angles.csv ]] || continue
+    cp "$dir/study/cohort/angles.csv" "$dir/default.csv"
     "$HS" -q agreement --reference "$dir/cohort/truth_angles.csv" --measured "$dir/default.csv" \
       --csv "$dir/default.agreement.csv" > "$dir/default.txt"
     factor_rows+=("$(awk -F, -v f="$factor" -v reg="$(registration "$dir")" 'NR > 1 && $1 == "all" {
@@ -140,21 +146,27 @@ TRUTH=$COHORT/truth_angles.csv
 mkdir -p "$OUT/methods"
 render "$COHORT" "$N" "$REALISM" "$ANATOMY"
 measure_all "$COHORT" "$OUT"
-HS=$HS bash "$(dirname "$0")/pose_accuracy.sh" "$COHORT" "$OUT/measure" > "$OUT/pose_accuracy.csv"
+HS=$HS bash "$(dirname "$0")/pose_accuracy.sh" "$COHORT" "$OUT/study/hands" > "$OUT/pose_accuracy.csv"
 
 shopt -s nullglob
-tables=("$OUT"/measure/*/angles_all.csv)
+tables=("$OUT"/study/hands/*/*/angles_all.csv)
 [[ ${#tables[@]} -gt 0 ]] || { echo "accuracy.sh: no subject was measured" >&2; exit 1; }
-methods=$(awk -F, 'FNR > 1 { print $6 }' "${tables[@]}" | sort -u)
+# The method column found by its name (angles_all.csv has gained columns before).
+methods=$(awk -F, 'FNR == 1 { for (i = 1; i <= NF; i++) if ($i == "method") c = i; next } { print $c }' \
+  "${tables[@]}" | sort -u)
 for m in $methods; do
-  awk -F, -v m="$m" 'NR == 1 || (FNR > 1 && $6 == m)' "${tables[@]}" > "$OUT/methods/$m.csv"
+  awk -F, -v m="$m" 'FNR == 1 { for (i = 1; i <= NF; i++) if ($i == "method") c = i }
+    NR == 1 || (FNR > 1 && $c == m)' "${tables[@]}" > "$OUT/methods/$m.csv"
+  # A method whose every joint QC excluded has nothing to score (row() prints a dash row).
   "$HS" -q agreement --reference "$TRUTH" --measured "$OUT/methods/$m.csv" \
-    --csv "$OUT/methods/$m.agreement.csv" > "$OUT/methods/$m.txt"
+    --csv "$OUT/methods/$m.agreement.csv" > "$OUT/methods/$m.txt" 2>&1 ||
+    rm -f "$OUT/methods/$m.agreement.csv"
 done
 
 # Per pose (each subject's truth/capture.json) for the default
 # method, the paper's control and robust + paper.
-default=$(awk -F, 'FNR == 2 { print $6; exit }' "$OUT"/measure/*/angles.csv)
+default=$(awk -F, 'NR == 1 { for (i = 1; i <= NF; i++) if ($i == "method") c = i; next } { print $c; exit }' \
+  "$OUT/study/cohort/angles.csv")
 mkdir -p "$OUT/poses"
 poses=$(grep -ho '"pose": *"[a-z]*"' "$COHORT"/subject_*/truth/capture.json | grep -o '"[a-z]*"$' | tr -d '"' | sort -u)
 for pose in $poses; do
@@ -171,8 +183,7 @@ done
 
 workspaces=()
 for t in "${tables[@]}"; do workspaces+=("$(dirname "$t")"); done
-"$HS" -q sweep "${workspaces[@]}" --reference "$TRUTH" --triangulation paper --definition paper \
-  > "$OUT/table1_paper.txt"
+cp "$OUT/study/sweep/table1.txt" "$OUT/table1_paper.txt"  # the study's sweep: the paper's methods
 "$HS" -q sweep "${workspaces[@]}" --reference "$TRUTH" --triangulation robust --definition anatomical \
   > "$OUT/table1_robust_anatomical.txt"
 

@@ -6,7 +6,8 @@
 #
 #   bench/pose_accuracy.sh COHORT MEASURE > poses.csv
 #
-# COHORT holds SUBJECT/truth (synth-cohort's output), MEASURE holds SUBJECT/ workspaces.
+# COHORT holds SUBJECT/truth (synth-cohort's output), MEASURE holds SUBJECT/ workspaces or, as
+# the study workflow writes them, SUBJECT/HAND/ workspaces.
 set -euo pipefail
 HS=${HS:-build/handsplatter}
 [[ $# -eq 2 ]] || { echo "usage: bench/pose_accuracy.sh COHORT MEASURE" >&2; exit 2; }
@@ -14,6 +15,7 @@ cohort=$1 measure=$2
 echo "subject,views,first_registered,registered,retries,median_centre_mm,max_centre_mm,median_rotation_deg,max_rotation_deg"
 for ws in "$measure"/*/; do
   name=$(basename "$ws")
+  for hand in left right; do [[ -d $ws/$hand/poses ]] && ws=$ws/$hand/; done
   [[ -f $ws/poses/.stage.json && -d $cohort/$name/truth ]] || continue
   errors=$("$HS" inspect --json --truth "$cohort/$name/truth" "$ws/poses/sparse")
   python3 - "$name" "$ws/poses/.stage.json" "$errors" <<'PY'

@@ -105,6 +105,16 @@ fetch_hand_mesh() {
   done
 }
 
+fetch_three() {
+  local files=(three.min.js)
+  if all_verified "${files[@]}"; then say "three.js: present"; return; fi
+  local tmp; tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' RETURN
+  fetch_npm three@0.160.0 three-0.160.0.tgz "$tmp"
+  local src="$tmp/package/build/three.min.js"  # MIT; its licence header stays in the file
+  verify "$src" three.min.js || die "three.min.js: sha256 does not match scripts/assets.sha256"
+  mv -f "$src" "$assets/three.min.js"
+}
+
 build() {
   say "building in $build_dir"
   local gen=(); command -v ninja >/dev/null && gen=(-G Ninja)
@@ -117,5 +127,6 @@ install_packages
 mkdir -p "$assets"
 fetch_mediapipe
 fetch_hand_mesh
+fetch_three
 [[ ${HS_SKIP_BUILD:-0} == 1 ]] || build
 say "done"

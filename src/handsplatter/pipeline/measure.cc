@@ -128,6 +128,7 @@ struct RunState {
   std::vector<cv::Mat> images;          // undistorted RGB, one per registered view
   SplatCloud splats;
   std::vector<ReportFigure> figures;     // for report.html, made with the results
+  std::vector<std::array<std::uint8_t, 3>> cloud_rgb;  // the hand cloud's colours, for its 3-D view
   json timings = json::object();
   json reused = json::object();  // stage -> whether this run found it current and skipped it
   json stages = json::object();
@@ -448,9 +449,9 @@ void stage_cloud(RunState& s, const MeasureOptions& o) {
     write_point_ply(hand, colours, dir / "hand_points.ply");
     return {{"points", hand.size()}, {"splats", means.size()}};
   });
-  std::vector<std::array<std::uint8_t, 3>> unused;
   s.joint.hand_points.clear();
-  read_point_ply(s.workspace.stage_dir("cloud") / "hand_points.ply", s.joint.hand_points, unused);
+  read_point_ply(s.workspace.stage_dir("cloud") / "hand_points.ply", s.joint.hand_points,
+                 s.cloud_rgb);
   s.joint.has_cloud = true;
 }
 
@@ -621,7 +622,7 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   result["stages_reused"] = s.reused;
   result["options"] = options;
   write_text_atomic(out_abs / "result.json", result.dump(2) + "\n");
-  write_text_atomic(out_abs / "report.html", measure_report_html(result, s.figures));
+  write_text_atomic(out_abs / "report.html", measure_report_html(result, s.figures, {s.joint.hand_points, s.cloud_rgb}));
   return result;
 }
 

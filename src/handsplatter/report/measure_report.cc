@@ -5,6 +5,7 @@
 #include <sstream>
 #include <vector>
 
+#include "handsplatter/report/hand_view.h"
 #include "handsplatter/report/html.h"
 #include "handsplatter/video/frames.h"
 
@@ -24,6 +25,11 @@ tr.excluded td { color: #a00; }
 figure { display: inline-block; margin: 0.5em; vertical-align: top; max-width: 28em; }
 figure img { max-width: 100%; border: 1px solid #ccc; }
 pre { background: #f5f5f5; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }
+.hand3d { position: relative; width: 100%; height: 30em; border: 1px solid #ccc; overflow: hidden; }
+.hand3d canvas { width: 100%; height: 100%; display: block; cursor: grab; touch-action: none; }
+.hand3d-label { position: absolute; font-size: 0.8em; background: rgba(255,255,255,0.85);
+  padding: 0 0.25em; border-radius: 3px; pointer-events: none; white-space: nowrap; }
+.hand3d-label.excluded { color: #a00; }
 )";
 
 std::string text_of(const json& j, const char* key) {
@@ -233,7 +239,8 @@ void run_section(std::ostringstream& out, const json& result) {
 
 }  // namespace
 
-std::string measure_report_html(const json& result, const std::vector<ReportFigure>& figures) {
+std::string measure_report_html(const json& result, const std::vector<ReportFigure>& figures,
+                                const ReportCloud& cloud) {
   const std::string subject = text_of(result, "subject");
   const std::string hand = text_of(result, "hand");
   std::ostringstream out;
@@ -247,6 +254,7 @@ std::string measure_report_html(const json& result, const std::vector<ReportFigu
         << ".</p>\n";
   }
   angles_section(out, result);
+  out << hand_view_section(result, cloud);
   figures_section(out, figures);
   video_section(out, result);
   views_section(out, result);

@@ -1,12 +1,14 @@
 // The page a clinician reads after `handsplatter measure`: the joint angles with their QC, how
 // the photos fared at each stage, pictures of the measured skeleton on the photos, and how the
-// run was made. One self-contained HTML file (report.html in the workspace).
+// run was made, and the hand in 3-D. One self-contained HTML file (report.html in the workspace).
 #pragma once
 
 #include <nlohmann/json.hpp>
 #include <opencv2/core.hpp>
 #include <string>
 #include <vector>
+
+#include "handsplatter/report/hand_view.h"
 
 namespace hs {
 
@@ -17,8 +19,9 @@ struct ReportFigure {
 };
 
 // `result` is result.json's content (pipeline/measure.h); a field it lacks is left out of the
-// page rather than guessed.
+// page rather than guessed. `cloud`: the hand cloud for the 3-D view (hand_view.h), may be empty.
 std::string measure_report_html(const nlohmann::json& result,
-                                const std::vector<ReportFigure>& figures);
+                                const std::vector<ReportFigure>& figures,
+                                const ReportCloud& cloud = {});
 
 }  // namespace hs

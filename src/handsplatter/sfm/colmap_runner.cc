@@ -63,9 +63,11 @@ class ColmapSession {
       log << "\n=== colmap " << command << " ===\n";
     }
     args.insert(args.begin(), {options_.binary, command});
-    // Qt must not look for a display: COLMAP links it even for the command-line tools.
-    const ProcessResult result =
-        run_process(args, log_, {{"QT_QPA_PLATFORM", "offscreen"}}, options_.step_timeout_s);
+    // Qt must not look for a display: COLMAP links it even for the command-line tools. glog
+    // would also write a log file into /tmp per step; to stderr, it lands in our log instead.
+    const ProcessResult result = run_process(
+        args, log_, {{"QT_QPA_PLATFORM", "offscreen"}, {"GLOG_logtostderr", "1"}},
+        options_.step_timeout_s);
     if (!result.started) throw Error("cannot run COLMAP", options_.binary);
     if (result.timed_out) {
       char limit[32];

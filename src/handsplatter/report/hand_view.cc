@@ -1,0 +1,255 @@
+#include "handsplatter/report/hand_view.h"
+
+#include <cmath>
+#include <cstdio>
+#include <sstream>
+
+#include "handsplatter/core/assets.h"
+#include "handsplatter/core/error.h"
+#include "handsplatter/core/file_util.h"
+#include "handsplatter/report/html.h"
+
+namespace hs {
+
+namespace {
+
+using nlohmann::json;
+
+// MediaPipe's landmark of a joint (0 wrist; thumb 1-4; index 5-8; middle 9-12; ring 13-16;
+// small 17-20), or -1 for a name it does not know.
+int landmark_of(const std::string& finger, const std::string& joint) {
+  if (finger == "thumb") {
+    if (joint == "CMC") return 1;
+    if (joint == "MCP") return 2;
+    if (joint == "IP") return 3;
+    return -1;
+  }
+  int base = -1;
+  if (finger == "index") base = 5;
+  if (finger == "middle") base = 9;
+  if (finger == "ring") base = 13;
+  if (finger == "small") base = 17;
+  if (base < 0) return -1;
+  if (joint == "MCP") return base;
+  if (joint == "PIP") return base + 1;
+  if (joint == "DIP") return base + 2;
+  return -1;
+}
+
+// Three.js inside a <script> element: "</script" cannot occur in it unescaped.
+std::string script_safe(std::string text) {
+  for (std::size_t at = text.find("</"); at != std::string::npos; at = text.find("</", at + 3)) {
+    text.replace(at, 2, "<\\/");
+  }
+  return text;
+}
+
+constexpr const char* kViewer = R"JS(
+(function () {
+  const data = JSON.parse(document.getElementById('hand3d-data').textContent);
+  const canvas = document.getElementById('hand3d');
+  const box = canvas.parentElement;
+  const renderer = new THREE.WebGLRenderer({canvas: canvas, antialias: true, preserveDrawingBuffer: true});
+  renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
+  const scene = new THREE.Scene();
+  scene.background = new THREE.Color(0xffffff);
+  const hand = new THREE.Group();
+  scene.add(hand);
+  const unit = data.length / 1000;  // the data's integers are thousandths of the hand's length
+  if (data.points.length > 0) {
+    const n = data.points.length / 3;
+    const position = new Float32Array(data.points.length);
+    for (let i = 0; i < data.points.length; i++) position[i] = data.points[i] * unit;
+    const colour = new Float32Array(data.points.length);
+    for (let i = 0; i < n; i++) {
+      for (let k = 0; k < 3; k++) {
+        colour[3 * i + k] = data.colours.length ? parseInt(data.colours.substr(6 * i + 2 * k, 2), 16) / 255 : 0.6;
+      }
+    }
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(position, 3));
+    g.setAttribute('color', new THREE.BufferAttribute(colour, 3));
+    hand.add(new THREE.Points(g, new THREE.PointsMaterial({size: data.length * 0.012, vertexColors: true})));
+  }
+  const joint = data.joints.map(function (p) { return p ? new THREE.Vector3(p[0] * unit, p[1] * unit, p[2] * unit) : null; });
+  const bones = [];
+  data.bones.forEach(function (b) {
+    if (joint[b[0]] && joint[b[1]]) bones.push(joint[b[0]], joint[b[1]]);
+  });
+  hand.add(new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(bones),
+                                  new THREE.LineBasicMaterial({color: 0x1a5fd0})));
+  const ball = new THREE.SphereGeometry(data.length * 0.018, 12, 8);
+  const ok = new THREE.MeshBasicMaterial({color: 0x1a5fd0});
+  const bad = new THREE.MeshBasicMaterial({color: 0xcc2222});
+  const excluded = {};
+  data.labels.forEach(function (l) { if (!l.ok) excluded[l.landmark] = true; });
+  joint.forEach(function (p, i) {
+    if (!p) return;
+    const m = new THREE.Mesh(ball, excluded[i] ? bad : ok);
+    m.position.copy(p);
+    hand.add(m);
+  });
+  const labels = data.labels.filter(function (l) { return joint[l.landmark]; }).map(function (l) {
+    const div = document.createElement('div');
+    div.className = 'hand3d-label' + (l.ok ? '' : ' excluded');
+    div.textContent = l.text;
+    box.appendChild(div);
+    return {div: div, at: joint[l.landmark]};
+  });
+
+  const camera = new THREE.PerspectiveCamera(35, 1, data.length * 0.05, data.length * 50);
+  const axis = new THREE.Vector3().fromArray(data.axis).normalize();
+  const side = Math.abs(axis.x) < 0.9 ? new THREE.Vector3(1, 0, 0) : new THREE.Vector3(0, 1, 0);
+  const toward = new THREE.Vector3().crossVectors(axis, side).normalize();
+  let distance = data.length * 2.6;
+  const first = {q: hand.quaternion.clone(), distance: distance};
+  function place() {
+    camera.position.copy(toward).multiplyScalar(distance);
+    camera.up.copy(axis);
+    camera.lookAt(0, 0, 0);
+  }
+  const spot = new THREE.Vector3();
+  function draw() {
+    const w = box.clientWidth, h = box.clientHeight;
+    renderer.setSize(w, h, false);
+    camera.aspect = w / h;
+    camera.updateProjectionMatrix();
+    place();
+    renderer.render(scene, camera);
+    labels.forEach(function (l) {
+      spot.copy(l.at).applyQuaternion(hand.quaternion).project(camera);
+      const visible = spot.z < 1 && Math.abs(spot.x) < 1.1 && Math.abs(spot.y) < 1.1;
+      l.div.style.display = visible ? '' : 'none';
+      l.div.style.left = ((spot.x + 1) / 2 * w + 8) + 'px';
+      l.div.style.top = ((1 - spot.y) / 2 * h - 9) + 'px';
+    });
+  }
+  let queued = false;
+  function redraw() { if (!queued) { queued = true; requestAnimationFrame(function () { queued = false; draw(); }); } }
+  let drag = null;
+  canvas.addEventListener('pointerdown', function (e) { drag = {x: e.clientX, y: e.clientY}; canvas.setPointerCapture(e.pointerId); });
+  canvas.addEventListener('pointerup', function () { drag = null; });
+  canvas.addEventListener('pointermove', function (e) {
+    if (!drag) return;
+    const dx = e.clientX - drag.x, dy = e.clientY - drag.y;
+    drag = {x: e.clientX, y: e.clientY};
+    const right = new THREE.Vector3().crossVectors(camera.up, toward).normalize();
+    const turn = new THREE.Quaternion().setFromAxisAngle(camera.up, dx * 0.01)
+        .multiply(new THREE.Quaternion().setFromAxisAngle(right, -dy * 0.01));
+    hand.quaternion.premultiply(turn);
+    redraw();
+  });
+  canvas.addEventListener('wheel', function (e) {
+    e.preventDefault();
+    distance = Math.min(data.length * 20, Math.max(data.length * 0.6, distance * Math.exp(e.deltaY * 0.001)));
+    redraw();
+  }, {passive: false});
+  canvas.addEventListener('dblclick', function () { hand.quaternion.copy(first.q); distance = first.distance; redraw(); });
+  window.addEventListener('resize', redraw);
+  draw();
+})();
+)JS";
+
+}  // namespace
+
+std::string hand_view_section(const json& result, const ReportCloud& cloud) {
+  if (!result.is_object() || !result.contains("hand_frame") || !result.contains("points") ||
+      !result.contains("default_method")) {
+    return "";
+  }
+  const std::string method = result["default_method"].get<std::string>();
+  const std::string triangulation = method.substr(0, method.rfind('+'));
+  if (!result["points"].contains(triangulation)) return "";
+  const json& frame = result["hand_frame"];
+  const Eigen::Vector3d centre(frame["centroid"][0].get<double>(), frame["centroid"][1].get<double>(),
+                               frame["centroid"][2].get<double>());
+  const double length = frame["length"].get<double>();
+  if (!(length > 0.0) || !std::isfinite(length)) return "";
+  // Integers in thousandths of the hand's length, about the hand's centre: compact, and exact
+  // enough to see (0.2 mm on an adult hand).
+  auto quantise = [&](const Eigen::Vector3d& p, json& into) {
+    for (int k = 0; k < 3; ++k) into.push_back(std::lround((p[k] - centre[k]) / length * 1000.0));
+  };
+  json joints = json::array();
+  for (const json& point : result["points"][triangulation]) {
+    if (!point.contains("position") || !point["position"].is_array()) {
+      joints.push_back(nullptr);
+      continue;
+    }
+    json q = json::array();
+    quantise({point["position"][0].get<double>(), point["position"][1].get<double>(),
+              point["position"][2].get<double>()},
+             q);
+    joints.push_back(q);
+  }
+  json labels = json::array();
+  for (const json& row : result.value("angles", json::array())) {
+    const int landmark = landmark_of(row.value("finger", ""), row.value("joint", ""));
+    if (landmark < 0) continue;
+    const bool measured = row.contains("angle_deg") && row["angle_deg"].is_number();
+    char text[96];
+    if (measured && row.contains("ci95_low") && row["ci95_low"].is_number()) {
+      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0 (%.0f to %.0f)",
+                    row["joint"].get<std::string>().c_str(), row["angle_deg"].get<double>(),
+                    row["ci95_low"].get<double>(), row["ci95_high"].get<double>());
+    } else if (measured) {
+      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0", row["joint"].get<std::string>().c_str(),
+                    row["angle_deg"].get<double>());
+    } else {
+      std::snprintf(text, sizeof text, "%s excluded", row["joint"].get<std::string>().c_str());
+    }
+    labels.push_back({{"landmark", landmark}, {"text", text}, {"ok", measured}});
+  }
+  const std::size_t step = (cloud.xyz.size() + kMaxViewPoints - 1) / kMaxViewPoints;
+  json points = json::array();
+  std::string colours;
+  static const char* kHex = "0123456789abcdef";
+  for (std::size_t i = 0; step > 0 && i < cloud.xyz.size(); i += step) {
+    quantise(cloud.xyz[i].cast<double>(), points);
+    if (cloud.rgb.size() == cloud.xyz.size()) {
+      for (std::uint8_t c : cloud.rgb[i]) {
+        colours += kHex[c >> 4];
+        colours += kHex[c & 15];
+      }
+    }
+  }
+  json bones = json::array();
+  for (int finger = 0; finger < 5; ++finger) {
+    bones.push_back({0, 4 * finger + 1});
+    for (int k = 1; k < 4; ++k) bones.push_back({4 * finger + k, 4 * finger + k + 1});
+  }
+  for (int base : {5, 9, 13}) bones.push_back({base, base + 4});
+  const json data = {{"length", length},
+                     {"axis", frame["axis"]},
+                     {"joints", joints},
+                     {"labels", labels},
+                     {"bones", bones},
+                     {"points", points},
+                     {"colours", colours}};
+
+  std::ostringstream out;
+  out << "<h2>The hand in 3-D</h2>\n<p class=\"note\">The measured joints and bones (blue; red: "
+         "excluded by quality control), each joint labelled with its angle";
+  if (!points.empty()) {
+    out << ", inside the hand's cloud of splats (" << points.size() / 3 << " of "
+        << cloud.xyz.size() << " points drawn)";
+  } else {
+    out << " (measure with <code>--splats</code> to see the hand's surface around them)";
+  }
+  out << ". Drag to turn the hand, scroll to zoom, double-click to return.</p>\n";
+  std::string three;
+  try {
+    three = read_file(asset_path("three.min.js"));
+  } catch (const Error& e) {
+    out << "<p class=\"note\">The 3-D view needs three.min.js, which this installation lacks ("
+        << html_escape(e.what()) << ").</p>\n";
+    return out.str();
+  }
+  out << "<div class=\"hand3d\"><canvas id=\"hand3d\"></canvas></div>\n"
+      << "<script type=\"application/json\" id=\"hand3d-data\">" << script_safe(data.dump())
+      << "</script>\n<script>" << script_safe(three) << "</script>\n<script>" << kViewer
+      << "</script>\n";
+  return out.str();
+}
+
+}  // namespace hs
