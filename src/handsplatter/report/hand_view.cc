@@ -98,10 +98,22 @@ constexpr const char* kViewer = R"JS(
   });
 
   const camera = new THREE.PerspectiveCamera(35, 1, data.length * 0.05, data.length * 50);
+  // First view: fingers up, looking onto the palm's plane (wrist, index and small MCPs) and a
+  // little from the side, so the fingers stand apart and their flexion still shows.
   const axis = new THREE.Vector3().fromArray(data.axis).normalize();
-  const side = Math.abs(axis.x) < 0.9 ? new THREE.Vector3(1, 0, 0) : new THREE.Vector3(0, 1, 0);
-  const toward = new THREE.Vector3().crossVectors(axis, side).normalize();
-  let distance = data.length * 2.6;
+  const other = Math.abs(axis.x) < 0.9 ? new THREE.Vector3(1, 0, 0) : new THREE.Vector3(0, 1, 0);
+  let toward = new THREE.Vector3().crossVectors(axis, other).normalize();
+  if (joint[0] && joint[5] && joint[17]) {
+    const normal = new THREE.Vector3().crossVectors(
+        new THREE.Vector3().subVectors(joint[5], joint[0]), new THREE.Vector3().subVectors(joint[17], joint[0]));
+    normal.addScaledVector(axis, -normal.dot(axis));
+    if (normal.lengthSq() > 0) {
+      normal.normalize();
+      const across = new THREE.Vector3().crossVectors(axis, normal);
+      toward = normal.multiplyScalar(0.85).addScaledVector(across, 0.5).normalize();
+    }
+  }
+  let distance = data.length * 2.1;
   const first = {q: hand.quaternion.clone(), distance: distance};
   function place() {
     camera.position.copy(toward).multiplyScalar(distance);
@@ -116,11 +128,15 @@ constexpr const char* kViewer = R"JS(
     camera.updateProjectionMatrix();
     place();
     renderer.render(scene, camera);
+    // Each label on the side of its joint away from the hand's middle, so they fan out.
+    const middle = new THREE.Vector3().project(camera);
     labels.forEach(function (l) {
       spot.copy(l.at).applyQuaternion(hand.quaternion).project(camera);
       const visible = spot.z < 1 && Math.abs(spot.x) < 1.1 && Math.abs(spot.y) < 1.1;
       l.div.style.display = visible ? '' : 'none';
-      l.div.style.left = ((spot.x + 1) / 2 * w + 8) + 'px';
+      const x = (spot.x + 1) / 2 * w, left = spot.x < middle.x;
+      l.div.style.left = left ? '' : (x + 9) + 'px';
+      l.div.style.right = left ? (w - x + 9) + 'px' : '';
       l.div.style.top = ((1 - spot.y) / 2 * h - 9) + 'px';
     });
   }
@@ -187,16 +203,17 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
     const int landmark = landmark_of(row.value("finger", ""), row.value("joint", ""));
     if (landmark < 0) continue;
     const bool measured = row.contains("angle_deg") && row["angle_deg"].is_number();
-    char text[96];
+    const std::string name = row["finger"].get<std::string>() + " " + row["joint"].get<std::string>();
+    char text[128];
     if (measured && row.contains("ci95_low") && row["ci95_low"].is_number()) {
-      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0 (%.0f to %.0f)",
-                    row["joint"].get<std::string>().c_str(), row["angle_deg"].get<double>(),
+      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0 (%.0f to %.0f)", name.c_str(),
+                    row["angle_deg"].get<double>(),
                     row["ci95_low"].get<double>(), row["ci95_high"].get<double>());
     } else if (measured) {
-      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0", row["joint"].get<std::string>().c_str(),
+      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0", name.c_str(),
                     row["angle_deg"].get<double>());
     } else {
-      std::snprintf(text, sizeof text, "%s excluded", row["joint"].get<std::string>().c_str());
+      std::snprintf(text, sizeof text, "%s excluded", name.c_str());
     }
     labels.push_back({{"landmark", landmark}, {"text", text}, {"ok", measured}});
   }

@@ -110,6 +110,24 @@ TEST_F(StudyWorkflow, RunsResumesAndRedoesOnlyWhatChanged) {
   EXPECT_NE(text("run1.log").find("3 of 4 hands measured"), std::string::npos);
   EXPECT_FALSE(fs::exists(root_ / "study/P1/left/hands"));  // nothing written into the study
 
+  // Both pages in a real browser, where there is one: no console errors, the hand's 3-D view
+  // draws and turns when dragged. Screenshots in the build tree, to look at.
+  if (find_executable("chromium") && find_executable("node")) {
+    const std::string check = std::string(HS_TEST_SOURCE_DIR) + "/scripts/browser_check.js";
+    const std::string shots = std::string(HS_TEST_BINARY_DIR) + "/screenshots";
+    EXPECT_EQ(run_process({"node", check, (root_ / "out/study.html").string(), shots, "study"},
+                          root_ / "browser.log")
+                  .exit_code,
+              0)
+        << text("browser.log");
+    EXPECT_EQ(run_process({"node", check, (root_ / "out/hands/P1/left/report.html").string(),
+                           shots, "report", "--expect-3d"},
+                          root_ / "browser.log")
+                  .exit_code,
+              0)
+        << text("browser.log");
+  }
+
   const auto first = outcome_times();
   const auto page_time = fs::last_write_time(root_ / "out/study.html");
   ASSERT_EQ(study("run2.log", reference()), 0) << text("run2.log");

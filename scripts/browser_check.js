@@ -1,0 +1,167 @@
+#!/usr/bin/env node
+// A page as a reader meets it, in a real headless Chromium driven over the DevTools protocol
+// (on a pipe: no extra packages). Opens PAGE, fails on any console error or uncaught exception,
+// saves OUT/NAME.png of the whole page; with --expect-3d also checks that the 3-D view's canvas
+// (#hand3d) drew something other than its background, drags across it, checks the picture
+// changed, and saves OUT/NAME-3d-before.png and OUT/NAME-3d-after.png.
+//
+//   node scripts/browser_check.js PAGE.html OUT NAME [--expect-3d]
+//
+// Prints one JSON line (errors, page size, canvas pixels drawn and changed); exit 0 when every
+// check passed, 1 otherwise, 2 on a usage error. $CHROMIUM names the browser (default chromium).
+'use strict';
+const { spawn } = require('child_process');
+const fs = require('fs');
+const path = require('path');
+
+const args = process.argv.slice(2);
+const expect3d = args.includes('--expect-3d');
+const [page, outDir, name] = args.filter((a) => !a.startsWith('--'));
+if (!page || !outDir || !name) {
+  console.error('usage: browser_check.js PAGE.html OUT NAME [--expect-3d]');
+  process.exit(2);
+}
+if (!fs.existsSync(page)) {
+  console.error(`browser_check.js: no such page: ${page}`);
+  process.exit(2);
+}
+fs.mkdirSync(outDir, { recursive: true });
+
+const browser = spawn(process.env.CHROMIUM || 'chromium', [
+  '--headless=new', '--no-sandbox', '--remote-debugging-pipe', '--no-first-run',
+  '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--allow-file-access-from-files',
+  '--window-size=1280,1000', 'about:blank',
+], { stdio: ['ignore', 'ignore', 'ignore', 'pipe', 'pipe'] });
+const toBrowser = browser.stdio[3];
+const fromBrowser = browser.stdio[4];
+
+let nextId = 1;
+const pending = new Map();
+const listeners = [];
+let buffer = Buffer.alloc(0);
+fromBrowser.on('data', (chunk) => {
+  buffer = Buffer.concat([buffer, chunk]);
+  for (let end = buffer.indexOf(0); end >= 0; end = buffer.indexOf(0)) {
+    const message = JSON.parse(buffer.subarray(0, end).toString('utf8'));
+    buffer = buffer.subarray(end + 1);
+    if (message.id && pending.has(message.id)) {
+      const { resolve, reject } = pending.get(message.id);
+      pending.delete(message.id);
+      if (message.error) reject(new Error(JSON.stringify(message.error)));
+      else resolve(message.result);
+    } else if (message.method) {
+      listeners.forEach((l) => l(message));
+    }
+  }
+});
+function send(method, params = {}, sessionId) {
+  const id = nextId++;
+  const message = { id, method, params };
+  if (sessionId) message.sessionId = sessionId;
+  toBrowser.write(JSON.stringify(message) + '\0');
+  return new Promise((resolve, reject) => pending.set(id, { resolve, reject }));
+}
+const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+
+async function main() {
+  const { targetId } = await send('Target.createTarget', { url: 'about:blank' });
+  const { sessionId } = await send('Target.attachToTarget', { targetId, flatten: true });
+  const s = (method, params) => send(method, params, sessionId);
+  const errors = [];
+  let loaded = false;
+  listeners.push((m) => {
+    if (m.sessionId !== sessionId) return;
+    if (m.method === 'Runtime.exceptionThrown') {
+      errors.push('exception: ' + (m.params.exceptionDetails.exception?.description || m.params.exceptionDetails.text));
+    } else if (m.method === 'Runtime.consoleAPICalled' && m.params.type === 'error') {
+      errors.push('console.error: ' + m.params.args.map((a) => a.value ?? a.description).join(' '));
+    } else if (m.method === 'Log.entryAdded' && m.params.entry.level === 'error') {
+      errors.push('log: ' + m.params.entry.text);
+    } else if (m.method === 'Page.loadEventFired') {
+      loaded = true;
+    }
+  });
+  await s('Runtime.enable');
+  await s('Log.enable');
+  await s('Page.enable');
+  await s('Emulation.setDeviceMetricsOverride', { width: 1280, height: 1000, deviceScaleFactor: 1, mobile: false });
+  const started = Date.now();
+  await s('Page.navigate', { url: 'file://' + path.resolve(page) });
+  while (!loaded && Date.now() - started < 20000) await sleep(50);
+  const loadMs = Date.now() - started;
+  await sleep(500);
+  const evaluate = async (expression) =>
+    (await s('Runtime.evaluate', { expression, returnByValue: true, awaitPromise: true })).result.value;
+  const shot = async (file, clip) => {
+    const params = { format: 'png', captureBeyondViewport: !clip };
+    if (clip) params.clip = { ...clip, scale: 1 };
+    const { data } = await s('Page.captureScreenshot', params);
+    fs.writeFileSync(path.join(outDir, file), Buffer.from(data, 'base64'));
+  };
+  const report = { page, bytes: fs.statSync(page).size, load_ms: loadMs, errors };
+  if (!loaded) errors.push('the page did not finish loading in 20 s');
+  await shot(`${name}.png`);
+  if (expect3d) {
+    const found = await evaluate(`(() => {
+      const c = document.getElementById('hand3d');
+      if (c) c.scrollIntoView({block: 'center'});
+      return !!c;
+    })()`);
+    if (!found) {
+      errors.push('no 3-D canvas (#hand3d) on the page');
+    } else {
+      await sleep(300);
+      // Pixels that differ from the background (white), and the picture kept for comparison.
+      const sample = `(() => {
+        const c = document.getElementById('hand3d');
+        const t = document.createElement('canvas');
+        t.width = c.width; t.height = c.height;
+        const g = t.getContext('2d');
+        g.drawImage(c, 0, 0);
+        const d = g.getImageData(0, 0, t.width, t.height).data;
+        let drawn = 0, changed = 0;
+        const before = window.__handBefore;
+        for (let i = 0; i < d.length; i += 4) {
+          if (d[i] < 245 || d[i + 1] < 245 || d[i + 2] < 245) drawn++;
+          if (before && (Math.abs(d[i] - before[i]) + Math.abs(d[i + 1] - before[i + 1]) + Math.abs(d[i + 2] - before[i + 2]) > 30)) changed++;
+        }
+        window.__handBefore = d;
+        return {drawn, changed, pixels: d.length / 4};
+      })()`;
+      // Viewport coordinates for the mouse; the screenshot's clip is in page coordinates.
+      const rect2 = await evaluate(`(() => { const r = document.getElementById('hand3d').getBoundingClientRect(); return {x: r.left, y: r.top, width: r.width, height: r.height, sx: window.scrollX, sy: window.scrollY}; })()`);
+      const clip = { x: rect2.x + rect2.sx, y: rect2.y + rect2.sy, width: rect2.width, height: rect2.height };
+      const first = await evaluate(sample);
+      await shot(`${name}-3d-before.png`, clip);
+      const cx = rect2.x + rect2.width / 2, cy = rect2.y + rect2.height / 2;
+      await s('Input.dispatchMouseEvent', { type: 'mouseMoved', x: cx, y: cy });
+      await s('Input.dispatchMouseEvent', { type: 'mousePressed', x: cx, y: cy, button: 'left', buttons: 1, clickCount: 1 });
+      for (let k = 1; k <= 10; k++) {
+        await s('Input.dispatchMouseEvent', { type: 'mouseMoved', x: cx + 16 * k, y: cy + 4 * k, button: 'left', buttons: 1 });
+        await sleep(20);
+      }
+      await s('Input.dispatchMouseEvent', { type: 'mouseReleased', x: cx + 160, y: cy + 40, button: 'left', buttons: 0, clickCount: 1 });
+      await sleep(400);
+      const second = await evaluate(sample);
+      await shot(`${name}-3d-after.png`, clip);
+      report.canvas = { pixels: first.pixels, drawn: first.drawn, changed_by_drag: second.changed };
+      report.labels = await evaluate(`document.querySelectorAll('.hand3d-label').length`);
+      if (first.drawn < 0.002 * first.pixels) errors.push(`the 3-D canvas is blank (${first.drawn} pixels drawn)`);
+      if (second.changed < 0.001 * first.pixels) errors.push(`dragging did not turn the hand (${second.changed} pixels changed)`);
+    }
+  }
+  console.log(JSON.stringify(report));
+  return errors.length === 0;
+}
+
+const timer = setTimeout(() => { console.error('browser_check.js: timed out'); browser.kill('SIGKILL'); process.exit(1); }, 60000);
+main().then((ok) => {
+  clearTimeout(timer);
+  browser.kill();
+  process.exit(ok ? 0 : 1);
+}, (e) => {
+  clearTimeout(timer);
+  console.error('browser_check.js: ' + e.message);
+  browser.kill();
+  process.exit(1);
+});

@@ -1,0 +1,81 @@
+#include "handsplatter/report/hand_view.h"
+
+#include <gtest/gtest.h>
+
+#include <regex>
+
+namespace hs {
+namespace {
+
+using nlohmann::json;
+
+json small_result() {
+  json points = json::array();
+  for (int i = 0; i < 21; ++i) {
+    points.push_back({{"position", {0.01 * i, 0.02 * i, 3.0}}, {"qc", "ok"}});
+  }
+  points[20] = {{"qc", "not triangulated"}};
+  return {{"default_method", "robust+none+anatomical"},
+          {"hand_frame", {{"axis", {1.0, 0.0, 0.0}}, {"centroid", {0.1, 0.2, 3.0}}, {"length", 0.5}}},
+          {"points", {{"robust+none", points}}},
+          {"angles",
+           {{{"finger", "index"}, {"joint", "PIP"}, {"angle_deg", 31.6}},
+            {{"finger", "small"}, {"joint", "DIP"}, {"angle_deg", nullptr}, {"qc", "few views"}},
+            {{"finger", "thumb"}, {"joint", "IP"}, {"angle_deg", 10.0}, {"ci95_low", 4.0},
+             {"ci95_high", 16.0}}}}};
+}
+
+json embedded_data(const std::string& html) {
+  const std::string open = "<script type=\"application/json\" id=\"hand3d-data\">";
+  const std::size_t start = html.find(open);
+  EXPECT_NE(start, std::string::npos);
+  const std::size_t end = html.find("</script>", start);
+  std::string text = html.substr(start + open.size(), end - start - open.size());
+  return json::parse(std::regex_replace(text, std::regex("<\\\\/"), "</"));
+}
+
+TEST(HandView, LabelsEveryJointAndThinsTheCloud) {
+  ReportCloud cloud;
+  for (int i = 0; i < 20000; ++i) {
+    cloud.xyz.emplace_back(0.1f + 1e-5f * i, 0.2f, 3.0f);
+    cloud.rgb.push_back({200, 150, 120});
+  }
+  const std::string html = hand_view_section(small_result(), cloud);
+  const json data = embedded_data(html);
+  ASSERT_EQ(data["joints"].size(), 21u);
+  EXPECT_TRUE(data["joints"][20].is_null());
+  EXPECT_EQ(data["joints"][1], json({-180, -360, 0}));  // thousandths of the hand's length
+  ASSERT_EQ(data["labels"].size(), 3u);
+  EXPECT_EQ(data["labels"][0]["landmark"], 6);
+  EXPECT_EQ(data["labels"][0]["text"], "index PIP 32\u00b0");
+  EXPECT_EQ(data["labels"][1]["text"], "small DIP excluded");
+  EXPECT_FALSE(data["labels"][1]["ok"].get<bool>());
+  EXPECT_EQ(data["labels"][2]["text"], "thumb IP 10\u00b0 (4 to 16)");
+  const std::size_t drawn = data["points"].size() / 3;
+  EXPECT_LE(drawn, kMaxViewPoints);
+  EXPECT_GT(drawn, kMaxViewPoints / 2);
+  EXPECT_EQ(data["colours"].get<std::string>().size(), 6 * drawn);
+  EXPECT_EQ(data["colours"].get<std::string>().substr(0, 6), "c89678");
+  EXPECT_NE(html.find(std::to_string(drawn) + " of 20000 points drawn"), std::string::npos);
+}
+
+TEST(HandView, WithoutACloudSaysHowToGetOneAndWithoutJointsIsLeftOut) {
+  const std::string html = hand_view_section(small_result(), {});
+  EXPECT_NE(html.find("measure with <code>--splats</code>"), std::string::npos);
+  EXPECT_TRUE(embedded_data(html)["points"].empty());
+  json no_points = small_result();
+  no_points.erase("points");
+  EXPECT_EQ(hand_view_section(no_points, {}), "");
+}
+
+// Labels are made from the joint names the view knows, never copied from the input's text.
+TEST(HandView, AJointOfAnUnknownNameGetsNoLabel) {
+  json result = small_result();
+  result["angles"][0]["finger"] = "</script><b>x";
+  const std::string html = hand_view_section(result, {});
+  EXPECT_EQ(embedded_data(html)["labels"].size(), 2u);
+  EXPECT_EQ(html.find("<b>x"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace hs
