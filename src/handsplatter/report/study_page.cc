@@ -211,8 +211,10 @@ std::string study_page_html(const StudyPage& page) {
   }
   out << ".</p>\n";
   if (measured < page.hands.size()) {
-    out << "<h2>Hands that could not be measured</h2>\n<table><tr><th>subject</th><th>hand</th>"
-           "<th>why</th></tr>\n";
+    out << "<h2>Hands that could not be measured</h2>\n<p>Their photos (or video) need a look: "
+           "each error says what went wrong and where; each hand's full log is in "
+           "<code>logs/measure/</code>.</p>\n<table><tr><th>subject</th><th>hand</th>"
+           "<th style=\"text-align:left\">why</th></tr>\n";
     for (std::size_t i = 0; i < page.hands.size(); ++i) {
       if (page.outcomes[i].status == "measured") continue;
       out << "<tr class=\"failed\"><td>" << html_escape(page.hands[i].subject) << "</td><td>"

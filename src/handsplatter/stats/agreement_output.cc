@@ -128,7 +128,7 @@ std::string format_agreement_table(const AgreementReport& report, PrintedCi ci) 
 
   TextTable ba({"group", "n", "bias [" + conf + "]", "SD", "lower LoA [" + conf + "]",
                 "upper LoA [" + conf + "]", "prop. bias slope [" + conf + "]"});
-  TextTable rm({"group", "subjects", "pairs", "bias [" + conf + "]", "SD",
+  TextTable rm({"group", "hands", "pairs", "bias [" + conf + "]", "SD",
                 "lower LoA [" + conf + "]", "upper LoA [" + conf + "]"});
   TextTable err({"group", "n", "MAE", "RMSE", "|d|<=5", "|d|<=10", "ICC(2,1) [" + conf + "]",
                  "ICC(3,1) [" + conf + "]"});

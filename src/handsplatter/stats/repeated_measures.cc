@@ -31,8 +31,8 @@ std::string estimator_name(RepeatedEstimator e) {
 
 std::string estimator_citation(RepeatedEstimator e) {
   return e == RepeatedEstimator::kZou2013
-             ? "Zou 2013, unweighted mean of the subject means"
-             : "Bland & Altman 2007, one-way ANOVA";
+             ? "Zou 2013, every hand's mean weighted alike"
+             : "Bland & Altman 2007, one-way ANOVA, every joint weighted alike";
 }
 
 RepeatedEstimator parse_estimator(const std::string& name) {

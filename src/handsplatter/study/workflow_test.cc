@@ -84,7 +84,8 @@ TEST_F(StudyWorkflow, RunsResumesAndRedoesOnlyWhatChanged) {
       << text("dry.log");
   const std::string dry = text("dry.log");
   EXPECT_NE(dry.find("measure        4              4              4"), std::string::npos) << dry;
-  EXPECT_NE(dry.find("mem_mb=4000"), std::string::npos);
+  EXPECT_NE(dry.find("mem_mb=2000"), std::string::npos);
+  EXPECT_NE(dry.find("runtime=30"), std::string::npos);
   EXPECT_NE(dry.find("slurm_partition=main"), std::string::npos);
   EXPECT_FALSE(fs::exists(root_ / "out/hands"));
 

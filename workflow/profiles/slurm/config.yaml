@@ -15,5 +15,5 @@ set-threads:
 default-resources:
   - slurm_partition=main
   - slurm_account=handsplatter
-  - mem_mb=2000
-  - runtime=30
+  - mem_mb=1000
+  - runtime=10
