@@ -3,7 +3,8 @@
 // (on a pipe: no extra packages). Opens PAGE, fails on any console error or uncaught exception,
 // saves OUT/NAME.png of the whole page; with --expect-3d also checks that the 3-D view's canvas
 // (#hand3d) drew something other than its background, drags across it, checks the picture
-// changed, and saves OUT/NAME-3d-before.png and OUT/NAME-3d-after.png.
+// changed, ticks the splats box where there is one and checks the picture changed again, and
+// saves OUT/NAME-3d-before.png, OUT/NAME-3d-after.png (and OUT/NAME-3d-splats.png).
 //
 //   node scripts/browser_check.js PAGE.html OUT NAME [--expect-3d]
 //
@@ -145,6 +146,17 @@ async function main() {
       const second = await evaluate(sample);
       await shot(`${name}-3d-after.png`, clip);
       report.canvas = { pixels: first.pixels, drawn: first.drawn, changed_by_drag: second.changed };
+      // The splats, where the page offers them: tick the box, let them load and sort.
+      const offered = await evaluate(`(() => { const t = document.getElementById('hand3d-splats');
+        return !!t && t.parentElement.style.display !== 'none'; })()`);
+      if (offered) {
+        await evaluate(`document.getElementById('hand3d-splats').click()`);
+        await sleep(2500);
+        const third = await evaluate(sample);
+        await shot(`${name}-3d-splats.png`, clip);
+        report.canvas.changed_by_splats = third.changed;
+        if (third.changed < 0.001 * first.pixels) errors.push(`ticking splats changed nothing (${third.changed} pixels)`);
+      }
       report.labels = await evaluate(`document.querySelectorAll('.hand3d-label').length`);
       if (first.drawn < 0.002 * first.pixels) errors.push(`the 3-D canvas is blank (${first.drawn} pixels drawn)`);
       if (second.changed < 0.001 * first.pixels) errors.push(`dragging did not turn the hand (${second.changed} pixels changed)`);

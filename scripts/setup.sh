@@ -105,14 +105,19 @@ fetch_hand_mesh() {
   done
 }
 
-fetch_three() {
-  local files=(three.min.js)
-  if all_verified "${files[@]}"; then say "three.js: present"; return; fi
+fetch_viewer() {  # the report's 3-D view: three.js and a Gaussian-splat renderer on it (both MIT)
+  local files=(three.min.js gaussian-splats-3d.umd.cjs)
+  if all_verified "${files[@]}"; then say "3-D viewer: present"; return; fi
   local tmp; tmp="$(mktemp -d)"; trap 'rm -rf "$tmp"' RETURN
   fetch_npm three@0.160.0 three-0.160.0.tgz "$tmp"
-  local src="$tmp/package/build/three.min.js"  # MIT; its licence header stays in the file
-  verify "$src" three.min.js || die "three.min.js: sha256 does not match scripts/assets.sha256"
-  mv -f "$src" "$assets/three.min.js"
+  verify "$tmp/package/build/three.min.js" three.min.js ||
+    die "three.min.js: sha256 does not match scripts/assets.sha256"
+  mv -f "$tmp/package/build/three.min.js" "$assets/three.min.js"
+  rm -rf "$tmp/package"
+  fetch_npm @mkkellogg/gaussian-splats-3d@0.4.7 mkkellogg-gaussian-splats-3d-0.4.7.tgz "$tmp"
+  verify "$tmp/package/build/gaussian-splats-3d.umd.cjs" gaussian-splats-3d.umd.cjs ||
+    die "gaussian-splats-3d.umd.cjs: sha256 does not match scripts/assets.sha256"
+  mv -f "$tmp/package/build/gaussian-splats-3d.umd.cjs" "$assets/gaussian-splats-3d.umd.cjs"
 }
 
 build() {
@@ -127,6 +132,6 @@ install_packages
 mkdir -p "$assets"
 fetch_mediapipe
 fetch_hand_mesh
-fetch_three
+fetch_viewer
 [[ ${HS_SKIP_BUILD:-0} == 1 ]] || build
 say "done"

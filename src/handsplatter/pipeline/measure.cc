@@ -23,6 +23,7 @@
 #include "handsplatter/pipeline/report_figures.h"
 #include "handsplatter/pipeline/workspace.h"
 #include "handsplatter/report/measure_report.h"
+#include "handsplatter/splat/sh.h"
 
 namespace hs {
 
@@ -129,6 +130,7 @@ struct RunState {
   SplatCloud splats;
   std::vector<ReportFigure> figures;     // for report.html, made with the results
   std::vector<std::array<std::uint8_t, 3>> cloud_rgb;  // the hand cloud's colours, for its 3-D view
+  SplatCloud hand_splats;                              // the carved splats, for the same view
   json timings = json::object();
   json reused = json::object();  // stage -> whether this run found it current and skipped it
   json stages = json::object();
@@ -412,6 +414,16 @@ void stage_splats(RunState& s, const MeasureOptions& o) {
 }
 
 // ---- cloud --------------------------------------------------------------------------------
+// A splat's view-independent colour (its DC term, 3DGS's mapping) as 8-bit RGB.
+std::array<std::uint8_t, 3> dc_colour(const float* dc) {
+  std::array<std::uint8_t, 3> rgb{};
+  for (int c = 0; c < 3; ++c) {
+    const float value = 0.5f + static_cast<float>(splat::kShC0) * dc[c];
+    rgb[c] = static_cast<std::uint8_t>(std::clamp(value, 0.0f, 1.0f) * 255.0f + 0.5f);
+  }
+  return rgb;
+}
+
 void stage_cloud(RunState& s, const MeasureOptions& o) {
   run_stage(s, "cloud", [&](const std::filesystem::path& dir) -> json {
     std::vector<Eigen::Vector3f> means(s.splats.size());
@@ -433,13 +445,7 @@ void stage_cloud(RunState& s, const MeasureOptions& o) {
     std::vector<std::array<std::uint8_t, 3>> colours;
     for (std::size_t i : kept) {
       hand.push_back(means[i]);
-      std::array<std::uint8_t, 3> rgb{};
-      const int k = s.splats.sh_coeffs();
-      for (int c = 0; c < 3; ++c) {
-        const float value = 0.5f + 0.28209479177387814f * s.splats.sh[(i * k) * 3 + c];
-        rgb[c] = static_cast<std::uint8_t>(std::clamp(value, 0.0f, 1.0f) * 255.0f + 0.5f);
-      }
-      colours.push_back(rgb);
+      colours.push_back(dc_colour(&s.splats.sh[i * s.splats.sh_coeffs() * 3]));
     }
     if (hand.size() < 100) {
       throw Error("only " + std::to_string(hand.size()) + " of " + std::to_string(means.size()) +
@@ -447,12 +453,49 @@ void stage_cloud(RunState& s, const MeasureOptions& o) {
                   s.workspace.stage_dir("masks").string());
     }
     write_point_ply(hand, colours, dir / "hand_points.ply");
+    // The hand's own splats (view-independent colour only), for the report's 3-D view and any
+    // splat viewer: the hand without the table.
+    SplatCloud kept_splats;
+    kept_splats.resize(kept.size());
+    const int k = s.splats.sh_coeffs();
+    for (std::size_t j = 0; j < kept.size(); ++j) {
+      const std::size_t i = kept[j];
+      std::copy_n(&s.splats.means[3 * i], 3, &kept_splats.means[3 * j]);
+      std::copy_n(&s.splats.log_scales[3 * i], 3, &kept_splats.log_scales[3 * j]);
+      std::copy_n(&s.splats.rotations[4 * i], 4, &kept_splats.rotations[4 * j]);
+      kept_splats.opacity_logits[j] = s.splats.opacity_logits[i];
+      std::copy_n(&s.splats.sh[i * k * 3], 3, &kept_splats.sh[j * 3]);
+    }
+    write_splat_ply(kept_splats, dir / "hand_splats.ply");
     return {{"points", hand.size()}, {"splats", means.size()}};
   });
   s.joint.hand_points.clear();
-  read_point_ply(s.workspace.stage_dir("cloud") / "hand_points.ply", s.joint.hand_points,
-                 s.cloud_rgb);
+  const std::filesystem::path cloud_dir = s.workspace.stage_dir("cloud");
+  read_point_ply(cloud_dir / "hand_points.ply", s.joint.hand_points, s.cloud_rgb);
   s.joint.has_cloud = true;
+  // A workspace from before the hand's splats were kept has only the points.
+  if (std::filesystem::exists(cloud_dir / "hand_splats.ply")) {
+    s.hand_splats = read_splat_ply(cloud_dir / "hand_splats.ply");
+  }
+}
+
+// The hand cloud and its splats as the report's 3-D view takes them.
+ReportCloud report_cloud(const RunState& s) {
+  ReportCloud cloud{s.joint.hand_points, s.cloud_rgb, {}};
+  const SplatCloud& h = s.hand_splats;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    ReportSplat r;
+    r.position = {h.means[3 * i], h.means[3 * i + 1], h.means[3 * i + 2]};
+    for (int a = 0; a < 3; ++a) r.scale[a] = std::exp(h.log_scales[3 * i + a]);
+    r.rotation = {h.rotations[4 * i], h.rotations[4 * i + 1], h.rotations[4 * i + 2],
+                  h.rotations[4 * i + 3]};
+    const std::array<std::uint8_t, 3> rgb = dc_colour(&h.sh[3 * i]);
+    std::copy(rgb.begin(), rgb.end(), r.rgba.begin());
+    const float alpha = 1.0f / (1.0f + std::exp(-h.opacity_logits[i]));
+    r.rgba[3] = static_cast<std::uint8_t>(alpha * 255.0f + 0.5f);
+    cloud.splats.push_back(r);
+  }
+  return cloud;
 }
 
 // ---- joints and results -------------------------------------------------------------------
@@ -622,7 +665,7 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   result["stages_reused"] = s.reused;
   result["options"] = options;
   write_text_atomic(out_abs / "result.json", result.dump(2) + "\n");
-  write_text_atomic(out_abs / "report.html", measure_report_html(result, s.figures, {s.joint.hand_points, s.cloud_rgb}));
+  write_text_atomic(out_abs / "report.html", measure_report_html(result, s.figures, report_cloud(s)));
   return result;
 }
 

@@ -1,6 +1,7 @@
 #include "handsplatter/report/hand_view.h"
 
 #include <cmath>
+#include <algorithm>
 #include <cstdio>
 #include <sstream>
 
@@ -56,6 +57,9 @@ constexpr const char* kViewer = R"JS(
   const hand = new THREE.Group();
   scene.add(hand);
   const unit = data.length / 1000;  // the data's integers are thousandths of the hand's length
+  // The carved cloud as opaque points (the clearer picture of the hand's shape), or on request
+  // the hand's own splats as Gaussians, loaded the first time they are asked for.
+  let cloudPoints = null;
   if (data.points.length > 0) {
     const n = data.points.length / 3;
     const position = new Float32Array(data.points.length);
@@ -69,23 +73,52 @@ constexpr const char* kViewer = R"JS(
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(position, 3));
     g.setAttribute('color', new THREE.BufferAttribute(colour, 3));
-    hand.add(new THREE.Points(g, new THREE.PointsMaterial({size: data.length * 0.012, vertexColors: true})));
+    cloudPoints = new THREE.Points(g, new THREE.PointsMaterial({size: data.length * 0.012, vertexColors: true}));
+    hand.add(cloudPoints);
+  }
+  const GS = window['Gaussian Splats 3D'];
+  let splatViewer = null;
+  function showSplats(on) {
+    if (on && !splatViewer) {
+      // antimatter15's .splat layout, about the hand's centre.
+      const raw = atob(data.splats);
+      const bytes = new Uint8Array(raw.length);
+      for (let i = 0; i < raw.length; i++) bytes[i] = raw.charCodeAt(i);
+      splatViewer = new GS.DropInViewer({gpuAcceleratedSort: false, sharedMemoryForWorkers: false});
+      hand.add(splatViewer);
+      splatViewer.addSplatScene(URL.createObjectURL(new Blob([bytes])),
+          {format: GS.SceneFormat.Splat, showLoadingUI: false, progressiveLoad: false})
+        .then(redraw, function (e) { console.error('the 3-D view could not load the splats: ' + e); });
+    }
+    if (splatViewer) splatViewer.visible = on;
+    if (cloudPoints) cloudPoints.visible = !on;
+    redraw();
+  }
+  const toggle = document.getElementById('hand3d-splats');
+  if (toggle && data.splats && GS) {
+    toggle.addEventListener('change', function () { showSplats(toggle.checked); });
+  } else if (toggle) {
+    toggle.parentElement.style.display = 'none';
   }
   const joint = data.joints.map(function (p) { return p ? new THREE.Vector3(p[0] * unit, p[1] * unit, p[2] * unit) : null; });
   const bones = [];
   data.bones.forEach(function (b) {
     if (joint[b[0]] && joint[b[1]]) bones.push(joint[b[0]], joint[b[1]]);
   });
-  hand.add(new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(bones),
-                                  new THREE.LineBasicMaterial({color: 0x1a5fd0})));
+  // The skeleton lies inside the hand's surface: drawn over it, not hidden by it.
+  const skeleton = new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(bones),
+                                          new THREE.LineBasicMaterial({color: 0x1a5fd0, depthTest: false}));
+  skeleton.renderOrder = 1000;
+  hand.add(skeleton);
   const ball = new THREE.SphereGeometry(data.length * 0.018, 12, 8);
-  const ok = new THREE.MeshBasicMaterial({color: 0x1a5fd0});
-  const bad = new THREE.MeshBasicMaterial({color: 0xcc2222});
+  const ok = new THREE.MeshBasicMaterial({color: 0x1a5fd0, depthTest: false});
+  const bad = new THREE.MeshBasicMaterial({color: 0xcc2222, depthTest: false});
   const excluded = {};
   data.labels.forEach(function (l) { if (!l.ok) excluded[l.landmark] = true; });
   joint.forEach(function (p, i) {
     if (!p) return;
     const m = new THREE.Mesh(ball, excluded[i] ? bad : ok);
+    m.renderOrder = 1001;
     m.position.copy(p);
     hand.add(m);
   });
@@ -140,8 +173,18 @@ constexpr const char* kViewer = R"JS(
       l.div.style.top = ((1 - spot.y) / 2 * h - 9) + 'px';
     });
   }
-  let queued = false;
-  function redraw() { if (!queued) { queued = true; requestAnimationFrame(function () { queued = false; draw(); }); } }
+  // Drawn on demand; for a second after each change, since the splats are sorted by depth in a
+  // worker and arrive a few frames later.
+  let until = 0, running = false;
+  function redraw() {
+    until = performance.now() + 1000;
+    if (running) return;
+    running = true;
+    (function frame() {
+      draw();
+      if (performance.now() < until) requestAnimationFrame(frame); else running = false;
+    })();
+  }
   let drag = null;
   canvas.addEventListener('pointerdown', function (e) { drag = {x: e.clientX, y: e.clientY}; canvas.setPointerCapture(e.pointerId); });
   canvas.addEventListener('pointerup', function () { drag = null; });
@@ -162,7 +205,7 @@ constexpr const char* kViewer = R"JS(
   }, {passive: false});
   canvas.addEventListener('dblclick', function () { hand.quaternion.copy(first.q); distance = first.distance; redraw(); });
   window.addEventListener('resize', redraw);
-  draw();
+  redraw();
 })();
 )JS";
 
@@ -230,6 +273,28 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
       }
     }
   }
+  // Every k-th splat: a finger's splats are small, so keeping the largest would drop the fingers.
+  std::vector<std::size_t> order;
+  const std::size_t splat_step = (cloud.splats.size() + kMaxViewSplats - 1) / kMaxViewSplats;
+  for (std::size_t i = 0; splat_step > 0 && i < cloud.splats.size(); i += splat_step) {
+    order.push_back(i);
+  }
+  std::vector<std::uint8_t> splat_bytes;
+  for (std::size_t i : order) {
+    const ReportSplat& r = cloud.splats[i];
+    float values[6];
+    for (int k = 0; k < 3; ++k) {
+      values[k] = static_cast<float>(r.position[k] - centre[k]);
+      values[3 + k] = r.scale[k];
+    }
+    const auto* raw = reinterpret_cast<const std::uint8_t*>(values);
+    splat_bytes.insert(splat_bytes.end(), raw, raw + sizeof values);
+    splat_bytes.insert(splat_bytes.end(), r.rgba.begin(), r.rgba.end());
+    const Eigen::Vector4f q = r.rotation.normalized();
+    for (int k = 0; k < 4; ++k) {
+      splat_bytes.push_back(static_cast<std::uint8_t>(std::clamp(q[k] * 128.0f + 128.0f, 0.0f, 255.0f)));
+    }
+  }
   json bones = json::array();
   for (int finger = 0; finger < 5; ++finger) {
     bones.push_back({0, 4 * finger + 1});
@@ -242,30 +307,39 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
                      {"labels", labels},
                      {"bones", bones},
                      {"points", points},
-                     {"colours", colours}};
+                     {"colours", colours},
+                     {"splats", base64_encode(splat_bytes)}};
 
   std::ostringstream out;
   out << "<h2>The hand in 3-D</h2>\n<p class=\"note\">The measured joints and bones (blue; red: "
          "excluded by quality control), each joint labelled with its angle";
   if (!points.empty()) {
-    out << ", inside the hand's cloud of splats (" << points.size() / 3 << " of "
-        << cloud.xyz.size() << " points drawn)";
+    out << ", inside the hand's cloud: the centres of the splats inside every mask ("
+        << points.size() / 3 << " of " << cloud.xyz.size() << " drawn)";
+    if (!order.empty()) {
+      out << "; tick <i>splats</i> to see the same splats as the Gaussians they are ("
+          << order.size() << " of " << cloud.splats.size() << ")";
+    }
   } else {
     out << " (measure with <code>--splats</code> to see the hand's surface around them)";
   }
   out << ". Drag to turn the hand, scroll to zoom, double-click to return.</p>\n";
   std::string three;
+  std::string splat_viewer;
   try {
     three = read_file(asset_path("three.min.js"));
+    if (!order.empty()) splat_viewer = read_file(asset_path("gaussian-splats-3d.umd.cjs"));
   } catch (const Error& e) {
     out << "<p class=\"note\">The 3-D view needs three.min.js, which this installation lacks ("
         << html_escape(e.what()) << ").</p>\n";
     return out.str();
   }
-  out << "<div class=\"hand3d\"><canvas id=\"hand3d\"></canvas></div>\n"
+  out << "<div class=\"hand3d\"><canvas id=\"hand3d\"></canvas><label class=\"hand3d-toggle\">"
+         "<input type=\"checkbox\" id=\"hand3d-splats\"> splats</label></div>\n"
       << "<script type=\"application/json\" id=\"hand3d-data\">" << script_safe(data.dump())
-      << "</script>\n<script>" << script_safe(three) << "</script>\n<script>" << kViewer
-      << "</script>\n";
+      << "</script>\n<script>" << script_safe(three) << "</script>\n";
+  if (!splat_viewer.empty()) out << "<script>" << script_safe(splat_viewer) << "</script>\n";
+  out << "<script>" << kViewer << "</script>\n";
   return out.str();
 }
 

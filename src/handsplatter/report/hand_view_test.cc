@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstring>
 #include <regex>
 
 namespace hs {
@@ -56,7 +57,46 @@ TEST(HandView, LabelsEveryJointAndThinsTheCloud) {
   EXPECT_GT(drawn, kMaxViewPoints / 2);
   EXPECT_EQ(data["colours"].get<std::string>().size(), 6 * drawn);
   EXPECT_EQ(data["colours"].get<std::string>().substr(0, 6), "c89678");
-  EXPECT_NE(html.find(std::to_string(drawn) + " of 20000 points drawn"), std::string::npos);
+  EXPECT_NE(html.find("(" + std::to_string(drawn) + " of 20000 drawn)"), std::string::npos);
+  EXPECT_EQ(data["splats"], "");  // none given
+}
+
+// The splats travel as antimatter15's .splat records (32 bytes: position about the hand's centre,
+// linear scale, RGBA, rotation w x y z mapped to 0..255), thinned like the points.
+TEST(HandView, SplatsAreEncodedAsSplatRecords) {
+  ReportCloud cloud;
+  cloud.xyz = {Eigen::Vector3f(0.1f, 0.2f, 3.0f)};
+  for (std::size_t i = 0; i < 2 * kMaxViewSplats + 1; ++i) {
+    cloud.splats.push_back({Eigen::Vector3f(0.6f, 0.2f, 3.0f), Eigen::Vector3f(0.01f, 0.02f, 0.03f),
+                            Eigen::Vector4f(2.0f, 0.0f, 0.0f, 0.0f), {10, 20, 30, 200}});
+  }
+  const std::string html = hand_view_section(small_result(), cloud);
+  const std::string text = embedded_data(html)["splats"].get<std::string>();
+  // base64 back to bytes (RFC 4648, padded)
+  std::vector<std::uint8_t> bytes;
+  const std::string alphabet = "ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+  std::uint32_t buffer = 0;
+  int bits = 0;
+  for (char c : text) {
+    if (c == '=') break;
+    buffer = (buffer << 6) | static_cast<std::uint32_t>(alphabet.find(c));
+    bits += 6;
+    if (bits >= 8) {
+      bits -= 8;
+      bytes.push_back(static_cast<std::uint8_t>((buffer >> bits) & 0xff));
+    }
+  }
+  ASSERT_EQ(bytes.size() % 32, 0u);
+  EXPECT_EQ(bytes.size() / 32, (2 * kMaxViewSplats + 1 + 2) / 3);  // every third of 2k + 1
+  float values[6];
+  std::memcpy(values, bytes.data(), sizeof values);
+  EXPECT_FLOAT_EQ(values[0], 0.5f);  // 0.6 - the centre's 0.1
+  EXPECT_FLOAT_EQ(values[4], 0.02f);
+  EXPECT_EQ(bytes[24], 10);
+  EXPECT_EQ(bytes[27], 200);
+  EXPECT_EQ(bytes[28], 255);  // w = 1 after normalising: 1 * 128 + 128, clamped
+  EXPECT_EQ(bytes[29], 128);
+  EXPECT_NE(html.find("tick <i>splats</i>"), std::string::npos);
 }
 
 TEST(HandView, WithoutACloudSaysHowToGetOneAndWithoutJointsIsLeftOut) {
