@@ -77,6 +77,18 @@ void check_unique(const std::vector<StudyHand>& hands, const std::string& where)
   }
 }
 
+// A described struct from its JSON file; `what` names it in errors.
+template <typename T>
+T read_json(const fs::path& path, const std::string& what) {
+  std::ifstream in(path);
+  if (!in) throw Error("cannot open " + what, path.string());
+  try {
+    return nlohmann::json::parse(in).get<T>();
+  } catch (const nlohmann::json::exception& e) {
+    throw Error("not " + what + " (" + e.what() + ")", path.string());
+  }
+}
+
 void sort_hands(std::vector<StudyHand>& hands) {
   std::sort(hands.begin(), hands.end(), [](const StudyHand& a, const StudyHand& b) {
     return std::tie(a.subject, a.hand) < std::tie(b.subject, b.hand);
@@ -180,24 +192,10 @@ void write_manifest(const fs::path& path, const std::vector<StudyHand>& hands) {
 
 fs::path hand_workspace(const StudyHand& hand) { return fs::path("hands") / hand.subject / hand.hand; }
 
-HandOutcome read_outcome(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open the hand's outcome", path.string());
-  try {
-    return nlohmann::json::parse(in).get<HandOutcome>();
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("not a hand outcome (") + e.what() + ")", path.string());
-  }
-}
+HandOutcome read_outcome(const fs::path& path) { return read_json<HandOutcome>(path, "a hand's outcome"); }
 
 WorkflowConfig read_workflow_config(const fs::path& path) {
-  std::ifstream in(path);
-  if (!in) throw Error("cannot open the workflow's config", path.string());
-  try {
-    return nlohmann::json::parse(in).get<WorkflowConfig>();
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("not a workflow config (") + e.what() + ")", path.string());
-  }
+  return read_json<WorkflowConfig>(path, "the workflow's config");
 }
 
 }  // namespace hs::study
