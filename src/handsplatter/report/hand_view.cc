@@ -3,6 +3,7 @@
 #include <cmath>
 #include <algorithm>
 #include <cstdio>
+#include <optional>
 #include <sstream>
 
 #include "handsplatter/core/assets.h"
@@ -146,7 +147,7 @@ constexpr const char* kViewer = R"JS(
       toward = normal.multiplyScalar(0.85).addScaledVector(across, 0.5).normalize();
     }
   }
-  let distance = data.length * 2.1;
+  let distance = data.length * 2.4;
   const first = {q: hand.quaternion.clone(), distance: distance};
   function place() {
     camera.position.copy(toward).multiplyScalar(distance);
@@ -212,17 +213,45 @@ constexpr const char* kViewer = R"JS(
 }  // namespace
 
 std::string hand_view_section(const json& result, const ReportCloud& cloud) {
-  if (!result.is_object() || !result.contains("hand_frame") || !result.contains("points") ||
-      !result.contains("default_method")) {
+  if (!result.is_object() || !result.contains("points") || !result.contains("default_method")) {
     return "";
   }
   const std::string method = result["default_method"].get<std::string>();
   const std::string triangulation = method.substr(0, method.rfind('+'));
   if (!result["points"].contains(triangulation)) return "";
-  const json& frame = result["hand_frame"];
-  const Eigen::Vector3d centre(frame["centroid"][0].get<double>(), frame["centroid"][1].get<double>(),
-                               frame["centroid"][2].get<double>());
-  const double length = frame["length"].get<double>();
+  std::vector<std::optional<Eigen::Vector3d>> positions;
+  for (const json& point : result["points"][triangulation]) {
+    if (point.contains("position") && point["position"].is_array() &&
+        point["position"].size() == 3) {
+      positions.push_back(Eigen::Vector3d(point["position"][0].get<double>(),
+                                          point["position"][1].get<double>(),
+                                          point["position"][2].get<double>()));
+    } else {
+      positions.push_back(std::nullopt);
+    }
+  }
+  // The hand's frame from the cloud when there is one, else from the joints themselves: their
+  // mean, the wrist-to-middle-MCP direction and twice that distance as the hand's length (a
+  // hand is about twice as long as its palm).
+  Eigen::Vector3d centre = Eigen::Vector3d::Zero();
+  Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
+  double length = 0.0;
+  if (result.contains("hand_frame")) {
+    const json& frame = result["hand_frame"];
+    for (int k = 0; k < 3; ++k) {
+      centre[k] = frame["centroid"][k].get<double>();
+      axis[k] = frame["axis"][k].get<double>();
+    }
+    length = frame["length"].get<double>();
+  } else if (positions.size() == 21 && positions[0] && positions[9]) {
+    int n = 0;
+    for (const auto& p : positions) {
+      if (p) centre += *p, ++n;
+    }
+    centre /= n;
+    axis = (*positions[9] - *positions[0]).normalized();
+    length = 2.0 * (*positions[9] - *positions[0]).norm();
+  }
   if (!(length > 0.0) || !std::isfinite(length)) return "";
   // Integers in thousandths of the hand's length, about the hand's centre: compact, and exact
   // enough to see (0.2 mm on an adult hand).
@@ -230,15 +259,13 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
     for (int k = 0; k < 3; ++k) into.push_back(std::lround((p[k] - centre[k]) / length * 1000.0));
   };
   json joints = json::array();
-  for (const json& point : result["points"][triangulation]) {
-    if (!point.contains("position") || !point["position"].is_array()) {
+  for (const auto& p : positions) {
+    if (!p) {
       joints.push_back(nullptr);
       continue;
     }
     json q = json::array();
-    quantise({point["position"][0].get<double>(), point["position"][1].get<double>(),
-              point["position"][2].get<double>()},
-             q);
+    quantise(*p, q);
     joints.push_back(q);
   }
   json labels = json::array();
@@ -302,7 +329,7 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
   }
   for (int base : {5, 9, 13}) bones.push_back({base, base + 4});
   const json data = {{"length", length},
-                     {"axis", frame["axis"]},
+                     {"axis", {axis[0], axis[1], axis[2]}},
                      {"joints", joints},
                      {"labels", labels},
                      {"bones", bones},

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 #include <regex>
 
@@ -106,6 +107,13 @@ TEST(HandView, WithoutACloudSaysHowToGetOneAndWithoutJointsIsLeftOut) {
   json no_points = small_result();
   no_points.erase("points");
   EXPECT_EQ(hand_view_section(no_points, {}), "");
+  // Without the cloud's frame, the joints give it: centred on their mean, twice the palm long.
+  json no_frame = small_result();
+  no_frame.erase("hand_frame");
+  const json data = embedded_data(hand_view_section(no_frame, {}));
+  EXPECT_EQ(data["joints"].size(), 21u);
+  EXPECT_NEAR(data["length"].get<double>(), 2.0 * std::sqrt(0.09 * 0.09 + 0.18 * 0.18), 1e-12);
+  EXPECT_NEAR(data["axis"][0].get<double>(), 1.0 / std::sqrt(5.0), 1e-12);
 }
 
 // Labels are made from the joint names the view knows, never copied from the input's text.
