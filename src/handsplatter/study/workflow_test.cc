@@ -1,18 +1,27 @@
 // The study workflow end to end with the real snakemake and the real binary: a 4-hand study
 // (three copies of the shared test capture and one hand with a single photo) measured, run
-// again (nothing to do), then one workspace deleted and a subject added (only those two
-// re-measured, the cohort outputs remade). Skipped where snakemake is not installed.
+// again (nothing to do), then one workspace deleted and a subject added, that run killed half
+// way and run again (only those two re-measured, resuming their finished stages; the cohort
+// outputs remade). Skipped where snakemake is not installed.
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <spawn.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <chrono>
 #include <fstream>
 #include <map>
+#include <thread>
 
 #include "handsplatter/core/file_util.h"
 #include "handsplatter/core/subprocess.h"
 #include "handsplatter/stats/angle_table.h"
 #include "handsplatter/study/study.h"
 #include "handsplatter/synth/test_capture.h"
+
+extern char** environ;
 
 namespace hs::study {
 namespace {
@@ -49,6 +58,9 @@ class StudyWorkflow : public ::testing::Test {
   }
   // `handsplatter study` with the test's small settings; its output in `log`.
   int study(const std::string& log, std::vector<std::string> extra = {}) {
+    return run_process(argv_of(std::move(extra)), root_ / log).exit_code;
+  }
+  std::vector<std::string> argv_of(std::vector<std::string> extra) {
     std::vector<std::string> argv = {std::string(HS_TEST_BINARY_DIR) + "/handsplatter",
                                      "study",
                                      (root_ / "study").string(),
@@ -59,7 +71,27 @@ class StudyWorkflow : public ::testing::Test {
                                      "--measure",
                                      "--iterations 100 --train-size 320 --max-size 640"};
     argv.insert(argv.end(), extra.begin(), extra.end());
-    return run_process(argv, root_ / log).exit_code;
+    return argv;
+  }
+  // The study in a process group of its own, so that the test can kill all of it.
+  static pid_t start_study(const std::vector<std::string>& argv, const fs::path& log) {
+    posix_spawnattr_t attr;
+    posix_spawnattr_init(&attr);
+    posix_spawnattr_setflags(&attr, POSIX_SPAWN_SETPGROUP);
+    posix_spawnattr_setpgroup(&attr, 0);
+    posix_spawn_file_actions_t files;
+    posix_spawn_file_actions_init(&files);
+    posix_spawn_file_actions_addopen(&files, STDOUT_FILENO, log.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    posix_spawn_file_actions_adddup2(&files, STDOUT_FILENO, STDERR_FILENO);
+    std::vector<std::string> args = argv;
+    std::vector<char*> c_args;
+    for (std::string& a : args) c_args.push_back(a.data());
+    c_args.push_back(nullptr);
+    pid_t pid = -1;
+    const int spawned = posix_spawn(&pid, c_args[0], &files, &attr, c_args.data(), environ);
+    posix_spawn_file_actions_destroy(&files);
+    posix_spawnattr_destroy(&attr);
+    return spawned == 0 ? pid : -1;
   }
   std::vector<std::string> reference() { return {"--reference", (root_ / "ref.csv").string()}; }
   std::map<std::string, fs::file_time_type> outcome_times() {
@@ -137,8 +169,27 @@ TEST_F(StudyWorkflow, RunsResumesAndRedoesOnlyWhatChanged) {
   EXPECT_EQ(fs::last_write_time(root_ / "out/study.html"), page_time);
 
   fs::remove_all(root_ / "out/hands/P2");
+  fs::remove(root_ / "out/logs/measure/P2_left.log");  // the first run's, which the wait reads
   add_subject("P4");
+  // Killed while COLMAP maps the two hands (SIGTERM to the whole run, as a closed terminal or a
+  // cluster's time limit sends it): no outcome is left for them, and the next run measures them
+  // from the stages they had finished.
+  const pid_t run = start_study(argv_of(reference()), root_ / "killed.log");
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  const fs::path p2_log = root_ / "out/logs/measure/P2_left.log";
+  while (std::chrono::steady_clock::now() < deadline &&
+         !(fs::exists(p2_log) && read_file(p2_log).find("poses: running COLMAP") != std::string::npos)) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  }
+  ASSERT_EQ(kill(-run, SIGTERM), 0);
+  int status = 0;
+  waitpid(run, &status, 0);
+  EXPECT_FALSE(fs::exists(root_ / "out/hands/P2/left/outcome.json")) << text("killed.log");
+  EXPECT_TRUE(fs::exists(root_ / "out/hands/P2/left/images/.stage.json"));
   ASSERT_EQ(study("run3.log", reference()), 0) << text("run3.log");
+  const auto resumed = nlohmann::json::parse(text("out/hands/P2/left/result.json"));
+  EXPECT_TRUE(resumed["stages_reused"]["images"].get<bool>());
+  EXPECT_FALSE(resumed["stages_reused"]["poses"].get<bool>());
   const auto third = outcome_times();
   ASSERT_EQ(third.size(), 4u);
   EXPECT_EQ(third.at("P1"), first.at("P1"));
