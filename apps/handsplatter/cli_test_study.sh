@@ -31,5 +31,14 @@ if command -v snakemake >/dev/null && command -v flock >/dev/null; then
   check "study: a second study on one output folder is a runtime error" 1 "$bin" study "$study_dir/trial" --out "$study_dir/out"
   grep -q "another .handsplatter study. is running here" /tmp/hs_cli_err.$$ || { echo "FAIL: busy message"; cat /tmp/hs_cli_err.$$; fail=1; }
   kill "$lock_holder" 2>/dev/null; wait "$lock_holder" 2>/dev/null
+
+  # Its only hand's "photo" is not an image: measure fails, so nothing can be scored.
+  check "study: no hand measurable is a runtime error" 1 "$bin" study "$study_dir/trial" --out "$study_dir/out2" --cores 1
+  grep -q "P1 left could not be measured: no readable photos" /tmp/hs_cli_err.$$ ||
+    { echo "FAIL: the failed hand is not named"; cat /tmp/hs_cli_err.$$; fail=1; }
+  grep -q "no hand of the study could be measured" /tmp/hs_cli_err.$$ /tmp/hs_cli_out.$$ ||
+    { echo "FAIL: the workflow's reason is not shown"; fail=1; }
+  grep -q "^handsplatter: the study workflow failed" /tmp/hs_cli_err.$$ ||
+    { echo "FAIL: no final error line"; fail=1; }
 fi
 rm -rf "$study_dir"
