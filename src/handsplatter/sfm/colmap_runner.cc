@@ -64,9 +64,11 @@ class ColmapSession {
     }
     args.insert(args.begin(), {options_.binary, command});
     // Qt must not look for a display: COLMAP links it even for the command-line tools. glog
-    // would also write a log file into /tmp per step; to stderr, it lands in our log instead.
+    // writes a file per step (Ceres's messages among them) into /tmp unless told where: beside
+    // our log. GLOG_logtostderr does not stop those files.
     const ProcessResult result = run_process(
-        args, log_, {{"QT_QPA_PLATFORM", "offscreen"}, {"GLOG_logtostderr", "1"}},
+        args, log_,
+        {{"QT_QPA_PLATFORM", "offscreen"}, {"GLOG_log_dir", workspace_.string()}},
         options_.step_timeout_s);
     if (!result.started) throw Error("cannot run COLMAP", options_.binary);
     if (result.timed_out) {

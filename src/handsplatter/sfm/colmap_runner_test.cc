@@ -37,6 +37,13 @@ TEST(ColmapRunner, RegistersTheCaptureWithTheTrueCameraCentres) {
   EXPECT_GE(result.registered, 22) << "of " << result.total;  // 90% of 24
   EXPECT_FALSE(result.widened) << "a walk around the hand registers from neighbouring photos";
   EXPECT_EQ(result.matched_pairs, 24 * ColmapOptions{}.neighbours);
+  // COLMAP's glog files go beside its log in the workspace, not into /tmp.
+  std::size_t glog_files = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(workspace)) {
+    glog_files += entry.path().filename().string().rfind("colmap.", 0) == 0 &&
+                  entry.path().filename() != "colmap.log";
+  }
+  EXPECT_GT(glog_files, 0u);
 
   // COLMAP's frame is arbitrary: compare after the best similarity onto the truth.
   const PoseErrorReport error = compare_poses(result.model, read_colmap_model(capture_dir() / "truth"));
