@@ -18,7 +18,6 @@
 #include "handsplatter/core/subprocess.h"
 #include "handsplatter/report/study_page.h"
 #include "handsplatter/stats/angle_table.h"
-#include "handsplatter/stats/repeated_measures.h"
 #include "handsplatter/study/study.h"
 
 namespace hs::cli {
@@ -47,13 +46,6 @@ fs::path workflow_dir() {
   return HS_WORKFLOW_DIR;
 }
 
-bool inside(const fs::path& path, const fs::path& folder) {
-  const fs::path p = fs::weakly_canonical(path);
-  const fs::path f = fs::weakly_canonical(folder);
-  auto [end, unused] = std::mismatch(f.begin(), f.end(), p.begin(), p.end());
-  return end == f.end();
-}
-
 // Rewrites a file only when its text changes, so Snakemake sees no new input.
 void write_if_changed(const fs::path& path, const std::string& text) {
   std::error_code ec;
@@ -70,24 +62,14 @@ std::vector<std::string> split_words(const std::string& text) {
 
 void run_study(const StudyArgs& args) {
   const std::vector<study::StudyHand> hands = study::discover_study(args.study);
+  study::check_output_folder(args.out, args.study, hands);
   std::error_code ec;
-  if (fs::is_directory(args.study, ec) && inside(args.out, args.study)) {
-    throw UsageError("the output folder is inside the study folder (nothing is written there)",
-                     args.out.string());
-  }
-  for (const study::StudyHand& h : hands) {
-    if (inside(args.out, h.input)) {
-      throw UsageError("the output folder is inside the photos of " + h.subject + " " + h.hand,
-                       args.out.string());
-    }
-  }
   study::WorkflowConfig config;
   if (!args.reference.empty()) {
     stats::read_angle_table(args.reference);  // a malformed reference fails now, not in an hour
     config.reference = fs::absolute(args.reference).lexically_normal().string();
     config.measure_args.push_back("--splats");  // the sweep refines toward the hand cloud
   }
-  stats::parse_estimator(args.estimator);
   config.estimator = args.estimator;
   for (const std::string& w : split_words(args.measure)) config.measure_args.push_back(w);
   config.threads_per_hand = args.threads_per_hand;
@@ -107,9 +89,7 @@ void run_study(const StudyArgs& args) {
   fs::create_directories(args.out, ec);
   if (ec) throw Error("cannot create the folder (" + ec.message() + ")", args.out.string());
   const FileLock lock(args.out / ".study.lock", "another `handsplatter study` is running here");
-  study::write_manifest(args.out / "manifest.csv.new", hands);
-  write_if_changed(args.out / "manifest.csv", read_file(args.out / "manifest.csv.new"));
-  fs::remove(args.out / "manifest.csv.new", ec);
+  write_if_changed(args.out / "manifest.csv", study::manifest_csv(hands));
   write_if_changed(args.out / "workflow.json", nlohmann::json(config).dump(2) + "\n");
   log_info(std::to_string(hands.size()) + " hands; workflow in " + args.out.string());
 
@@ -142,7 +122,7 @@ void run_study(const StudyArgs& args) {
     if (!fs::exists(path, ec)) continue;
     const study::HandOutcome o = study::read_outcome(path);
     ++done;
-    if (o.status != "measured") {
+    if (!o.measured()) {
       ++failed;
       log_warning(h.subject + " " + h.hand + " could not be measured: " + o.error);
     }

@@ -4,6 +4,7 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
 #include <cerrno>
 #include <cstring>
@@ -67,6 +68,12 @@ std::string read_file(const std::filesystem::path& path) {
   buffer << in.rdbuf();
   if (in.bad()) throw Error("cannot read file", path.string());
   return std::move(buffer).str();
+}
+
+bool is_within(const std::filesystem::path& path, const std::filesystem::path& folder) {
+  const std::filesystem::path p = std::filesystem::weakly_canonical(path);
+  const std::filesystem::path f = std::filesystem::weakly_canonical(folder);
+  return std::mismatch(f.begin(), f.end(), p.begin(), p.end()).first == f.end();
 }
 
 FileLock::FileLock(const std::filesystem::path& path, const std::string& busy) {

@@ -22,6 +22,10 @@ void write_via_temp_path(const std::filesystem::path& path,
 // The whole file as bytes; hs::Error naming the file when it cannot be read.
 std::string read_file(const std::filesystem::path& path);
 
+// Whether `path` is `folder` or lies inside it, both resolved first (symbolic links, "..", a
+// relative path against the working folder): the check that keeps outputs out of the inputs.
+bool is_within(const std::filesystem::path& path, const std::filesystem::path& folder);
+
 // An exclusive lock (flock) on `path`, created when missing, held for the object's lifetime.
 // The kernel drops it when the process ends, however it ends (SIGKILL included), so a killed run
 // never leaves a stale lock behind. Throws hs::Error(`busy`, path) when another process (or

@@ -26,6 +26,20 @@ TEST(FileUtil, FailedWriterLeavesNoFile) {
   std::filesystem::remove_all(dir);
 }
 
+// Whole path components, after resolving: a sibling that shares a name's prefix is outside, a
+// path that climbs out with ".." is outside, one that climbs back in is inside.
+TEST(FileUtil, IsWithinComparesResolvedComponents) {
+  const auto root = std::filesystem::temp_directory_path() / "hs_file_util_within";
+  std::filesystem::create_directories(root / "photos");
+  EXPECT_TRUE(is_within(root / "photos", root / "photos"));
+  EXPECT_TRUE(is_within(root / "photos" / "out" / "x", root / "photos"));
+  EXPECT_FALSE(is_within(root / "photos_extra", root / "photos"));
+  EXPECT_FALSE(is_within(root / "photos" / ".." / "out", root / "photos"));
+  EXPECT_TRUE(is_within(root / "elsewhere" / ".." / "photos" / "out", root / "photos"));
+  EXPECT_FALSE(is_within(root, root / "photos"));
+  std::filesystem::remove_all(root);
+}
+
 TEST(FileUtil, ReadMissingFileNamesIt) {
   try {
     read_file("/nonexistent/x.bin");

@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "handsplatter/core/file_util.h"
+#include "handsplatter/stats/csv.h"
 
 namespace hs {
 
@@ -72,14 +73,7 @@ std::vector<MeasuredAngle> angle_rows(const HandEstimate& hand, AngleDefinition 
   return rows;
 }
 
-namespace {
-std::string csv_field(const std::string& s) {
-  if (s.find_first_of(",\"\n") == std::string::npos) return s;
-  std::string out = "\"";
-  for (char c : s) out += c == '"' ? std::string("\"\"") : std::string(1, c);
-  return out + "\"";
-}
-}  // namespace
+using stats::csv_field;
 
 void write_angles_csv(const std::vector<MeasuredAngle>& rows, const std::filesystem::path& path) {
   std::ostringstream out;

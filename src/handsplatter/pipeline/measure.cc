@@ -621,8 +621,7 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
   const auto out_abs = std::filesystem::weakly_canonical(out);
   const bool video = is_video_input(photos_abs);
   // Never write into the user's photos: refuse an output inside (or equal to) the photo folder.
-  const auto rel = out_abs.lexically_relative(photos_abs);
-  if (!rel.empty() && *rel.begin() != "..") {
+  if (is_within(out_abs, photos_abs)) {
     throw UsageError(video ? "the output folder must not be the video"
                                                 : "the output folder must not be inside the photo folder",
                      out.string());

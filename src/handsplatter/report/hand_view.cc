@@ -1,7 +1,7 @@
 #include "handsplatter/report/hand_view.h"
 
-#include <cmath>
 #include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <optional>
 #include <sstream>
@@ -9,6 +9,7 @@
 #include "handsplatter/core/assets.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/file_util.h"
+#include "handsplatter/goniometry/hand_model.h"
 #include "handsplatter/report/html.h"
 
 namespace hs {
@@ -17,25 +18,20 @@ namespace {
 
 using nlohmann::json;
 
-// MediaPipe's landmark of a joint (0 wrist; thumb 1-4; index 5-8; middle 9-12; ring 13-16;
-// small 17-20), or -1 for a name it does not know.
-int landmark_of(const std::string& finger, const std::string& joint) {
-  if (finger == "thumb") {
-    if (joint == "CMC") return 1;
-    if (joint == "MCP") return 2;
-    if (joint == "IP") return 3;
-    return -1;
-  }
-  int base = -1;
-  if (finger == "index") base = 5;
-  if (finger == "middle") base = 9;
-  if (finger == "ring") base = 13;
-  if (finger == "small") base = 17;
-  if (base < 0) return -1;
-  if (joint == "MCP") return base;
-  if (joint == "PIP") return base + 1;
-  if (joint == "DIP") return base + 2;
-  return -1;
+// MediaPipe's landmark of a row's joint, or nullopt for names it does not know.
+std::optional<int> landmark_of_row(const json& row) {
+  const auto finger = finger_from_name(row.value("finger", ""));
+  const auto joint = joint_from_name(row.value("joint", ""));
+  if (!finger || !joint) return std::nullopt;
+  return landmark_of({*finger, *joint});
+}
+
+// Every k-th of n indices, k the smallest that keeps at most `most` (deterministic thinning).
+std::vector<std::size_t> thinned(std::size_t n, std::size_t most) {
+  std::vector<std::size_t> kept;
+  const std::size_t step = (n + most - 1) / most;
+  for (std::size_t i = 0; step > 0 && i < n; i += step) kept.push_back(i);
+  return kept;
 }
 
 // Three.js inside a <script> element: "</script" cannot occur in it unescaped.
@@ -270,8 +266,8 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
   }
   json labels = json::array();
   for (const json& row : result.value("angles", json::array())) {
-    const int landmark = landmark_of(row.value("finger", ""), row.value("joint", ""));
-    if (landmark < 0) continue;
+    const std::optional<int> landmark = landmark_of_row(row);
+    if (!landmark) continue;
     const bool measured = row.contains("angle_deg") && row["angle_deg"].is_number();
     const std::string name = row["finger"].get<std::string>() + " " + row["joint"].get<std::string>();
     char text[128];
@@ -285,13 +281,12 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
     } else {
       std::snprintf(text, sizeof text, "%s excluded", name.c_str());
     }
-    labels.push_back({{"landmark", landmark}, {"text", text}, {"ok", measured}});
+    labels.push_back({{"landmark", *landmark}, {"text", text}, {"ok", measured}});
   }
-  const std::size_t step = (cloud.xyz.size() + kMaxViewPoints - 1) / kMaxViewPoints;
   json points = json::array();
   std::string colours;
   static const char* kHex = "0123456789abcdef";
-  for (std::size_t i = 0; step > 0 && i < cloud.xyz.size(); i += step) {
+  for (std::size_t i : thinned(cloud.xyz.size(), kMaxViewPoints)) {
     quantise(cloud.xyz[i].cast<double>(), points);
     if (cloud.rgb.size() == cloud.xyz.size()) {
       for (std::uint8_t c : cloud.rgb[i]) {
@@ -301,11 +296,7 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
     }
   }
   // Every k-th splat: a finger's splats are small, so keeping the largest would drop the fingers.
-  std::vector<std::size_t> order;
-  const std::size_t splat_step = (cloud.splats.size() + kMaxViewSplats - 1) / kMaxViewSplats;
-  for (std::size_t i = 0; splat_step > 0 && i < cloud.splats.size(); i += splat_step) {
-    order.push_back(i);
-  }
+  const std::vector<std::size_t> order = thinned(cloud.splats.size(), kMaxViewSplats);
   std::vector<std::uint8_t> splat_bytes;
   for (std::size_t i : order) {
     const ReportSplat& r = cloud.splats[i];
@@ -322,11 +313,10 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
       splat_bytes.push_back(static_cast<std::uint8_t>(std::clamp(q[k] * 128.0f + 128.0f, 0.0f, 255.0f)));
     }
   }
+  // The rays (each landmark to its proximal one, as the photos' overlay draws them) and the
+  // knuckle line across the finger MCPs.
   json bones = json::array();
-  for (int finger = 0; finger < 5; ++finger) {
-    bones.push_back({0, 4 * finger + 1});
-    for (int k = 1; k < 4; ++k) bones.push_back({4 * finger + k, 4 * finger + k + 1});
-  }
+  for (int l = 1; l < kNumLandmarks; ++l) bones.push_back({proximal_landmark(l), l});
   for (int base : {5, 9, 13}) bones.push_back({base, base + 4});
   const json data = {{"length", length},
                      {"axis", {axis[0], axis[1], axis[2]}},
@@ -357,7 +347,7 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
     three = read_file(asset_path("three.min.js"));
     if (!order.empty()) splat_viewer = read_file(asset_path("gaussian-splats-3d.umd.cjs"));
   } catch (const Error& e) {
-    out << "<p class=\"note\">The 3-D view needs three.min.js, which this installation lacks ("
+    out << "<p class=\"note\">The 3-D view needs scripts this installation lacks ("
         << html_escape(e.what()) << ").</p>\n";
     return out.str();
   }

@@ -147,7 +147,7 @@ void angles_section(std::ostringstream& out, const StudyPage& page) {
   out << "</tr>\n";
   for (std::size_t i = 0; i < page.hands.size(); ++i) {
     const study::StudyHand& h = page.hands[i];
-    if (page.outcomes[i].status != "measured") continue;
+    if (!page.outcomes[i].measured()) continue;
     const std::string link = (study::hand_workspace(h) / "report.html").generic_string();
     out << "<tr><td><a href=\"" << html_escape(link) << "\">" << html_escape(h.subject)
         << "</a></td><td>" << html_escape(h.hand) << "</td>";
@@ -193,7 +193,7 @@ StudyPage load_study_page(const fs::path& out_dir) {
 
 std::string study_page_html(const StudyPage& page) {
   std::size_t measured = 0;
-  for (const study::HandOutcome& o : page.outcomes) measured += o.status == "measured";
+  for (const study::HandOutcome& o : page.outcomes) measured += o.measured();
   std::ostringstream out;
   out << "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
@@ -216,7 +216,7 @@ std::string study_page_html(const StudyPage& page) {
            "<code>logs/measure/</code>.</p>\n<table><tr><th>subject</th><th>hand</th>"
            "<th style=\"text-align:left\">why</th></tr>\n";
     for (std::size_t i = 0; i < page.hands.size(); ++i) {
-      if (page.outcomes[i].status == "measured") continue;
+      if (page.outcomes[i].measured()) continue;
       out << "<tr class=\"failed\"><td>" << html_escape(page.hands[i].subject) << "</td><td>"
           << html_escape(page.hands[i].hand) << "</td><td style=\"text-align:left\">"
           << html_escape(page.outcomes[i].error) << "</td></tr>\n";

@@ -37,6 +37,10 @@ class CsvReader {
   bool started_ = false;
 };
 
+// A field as a spreadsheet reads it back: quoted, its quotes doubled, when it holds a comma, a
+// quote or a line break; as it is otherwise.
+std::string csv_field(const std::string& s);
+
 // A field longer than this is not an angle table: refuse it rather than buffer the file.
 inline constexpr std::size_t kMaxCsvField = 4096;
 inline constexpr std::size_t kMaxCsvFields = 256;

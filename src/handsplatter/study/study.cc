@@ -9,6 +9,7 @@
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/file_util.h"
 #include "handsplatter/core/image.h"
+#include "handsplatter/goniometry/hand_model.h"
 #include "handsplatter/stats/csv.h"
 #include "handsplatter/video/video_file.h"
 
@@ -108,7 +109,7 @@ std::vector<StudyHand> discover_folder(const fs::path& study) {
     for (const fs::path& hand_dir : sorted_entries(subject_dir)) {
       if (!fs::is_directory(hand_dir, ec)) continue;
       const std::string hand = lower(hand_dir.filename().string());
-      if (hand != "left" && hand != "right") {
+      if (!handedness_from_name(hand)) {
         throw Error("a hand's folder must be called left or right", hand_dir.string());
       }
       hands.push_back({subject, hand, fs::absolute(hand_input(hand_dir)).lexically_normal()});
@@ -154,7 +155,7 @@ std::vector<StudyHand> read_manifest(const fs::path& path) {
     if (const std::string problem = subject_problem(h.subject); !problem.empty()) {
       throw Error(problem, where);
     }
-    if (h.hand != "left" && h.hand != "right") {
+    if (!handedness_from_name(h.hand)) {
       throw Error("hand '" + h.hand + "' is not left or right", where);
     }
     if (h.input.empty()) throw Error("an empty photos field", where);
@@ -179,15 +180,27 @@ std::vector<StudyHand> discover_study(const fs::path& study) {
   throw Error("no such study folder or manifest", study.string());
 }
 
-void write_manifest(const fs::path& path, const std::vector<StudyHand>& hands) {
-  write_file_atomic(path, [&](std::ostream& out) {
-    out << "subject,hand,photos\n";
-    for (const StudyHand& h : hands) {
-      std::string quoted;
-      for (char c : h.input.string()) quoted += c == '"' ? std::string("\"\"") : std::string(1, c);
-      out << h.subject << "," << h.hand << ",\"" << quoted << "\"\n";
+std::string manifest_csv(const std::vector<StudyHand>& hands) {
+  std::string text = "subject,hand,photos\n";
+  for (const StudyHand& h : hands) {
+    text += h.subject + "," + h.hand + "," + stats::csv_field(h.input.string()) + "\n";
+  }
+  return text;
+}
+
+void check_output_folder(const fs::path& out, const fs::path& study,
+                         const std::vector<StudyHand>& hands) {
+  std::error_code ec;
+  if (fs::is_directory(study, ec) && is_within(out, study)) {
+    throw UsageError("the output folder is inside the study folder (nothing is written there)",
+                     out.string());
+  }
+  for (const StudyHand& h : hands) {
+    if (is_within(out, h.input)) {
+      throw UsageError("the output folder is inside the photos of " + h.subject + " " + h.hand,
+                       out.string());
     }
-  });
+  }
 }
 
 fs::path hand_workspace(const StudyHand& hand) { return fs::path("hands") / hand.subject / hand.hand; }

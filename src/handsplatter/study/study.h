@@ -2,7 +2,7 @@
 // (workflow/Snakefile) share these definitions; the workflow reads only the manifest written here.
 //
 //   std::vector<StudyHand> hands = discover_study("trial/");   // or "trial/manifest.csv"
-//   write_manifest("out/manifest.csv", hands);
+//   write_text_atomic("out/manifest.csv", manifest_csv(hands));
 //
 // A study is either
 //   a folder: SUBJECT/HAND/photos/, or SUBJECT/HAND/ holding the photos itself, or SUBJECT/HAND/
@@ -32,9 +32,16 @@ struct StudyHand {
 
 std::vector<StudyHand> discover_study(const std::filesystem::path& study);
 
-void write_manifest(const std::filesystem::path& path, const std::vector<StudyHand>& hands);
+// The manifest's text (subject,hand,photos); the caller writes it (the `study` command only when
+// it changed, so the workflow sees no new file).
+std::string manifest_csv(const std::vector<StudyHand>& hands);
 // Reads a manifest as discover_study does (relative paths against its folder).
 std::vector<StudyHand> read_manifest(const std::filesystem::path& path);
+
+// hs::UsageError when `out` is inside the study folder or inside a hand's photos: nothing is
+// ever written there.
+void check_output_folder(const std::filesystem::path& out, const std::filesystem::path& study,
+                         const std::vector<StudyHand>& hands);
 
 // Where the workflow puts one hand's workspace, relative to the study's output folder.
 std::filesystem::path hand_workspace(const StudyHand& hand);  // hands/SUBJECT/HAND
@@ -44,6 +51,8 @@ struct HandOutcome {
   int exit_code = 0;   // measure's exit code
   std::string error;   // the last lines measure printed when it failed
   double seconds = 0.0;
+
+  bool measured() const { return status == "measured"; }
 };
 HS_DESCRIBE(HandOutcome, status, exit_code, error, seconds)
 

@@ -65,7 +65,7 @@ TEST_F(StudyLayout, ManifestRoundTripsWithAbsolutePaths) {
   EXPECT_EQ(hands[1].hand, "right");
   EXPECT_EQ(hands[1].input, root_ / "data/clip, one.mp4");
   fs::create_directories(root_ / "out");
-  write_manifest(root_ / "out/manifest.csv", hands);
+  write_text_atomic(root_ / "out/manifest.csv", manifest_csv(hands));
   const std::vector<StudyHand> again = read_manifest(root_ / "out/manifest.csv");
   ASSERT_EQ(again.size(), 2u);
   EXPECT_EQ(again[1].input, hands[1].input);
