@@ -115,10 +115,10 @@ int run(int argc, char** argv) {
     for (int t = 0; t < trials; ++t) {
       hs::JointInputs moved = s.inputs;
       for (auto& v : moved.registered.views) {
-        const Eigen::Vector3d axis = Eigen::Vector3d(normal(rng), normal(rng), normal(rng)).normalized();
+        const Eigen::Vector3d axis = Eigen::Vector3d{normal(rng), normal(rng), normal(rng)}.normalized();
         const double angle = rotation_deg * normal(rng) * 3.14159265358979323846 / 180.0;
         const Eigen::Vector3d centre = hs::camera_centre(v.cam_from_world) +
-                                       centre_share * radius * Eigen::Vector3d(normal(rng), normal(rng), normal(rng));
+                                       centre_share * radius * Eigen::Vector3d{normal(rng), normal(rng), normal(rng)};
         const Eigen::Quaterniond rotation = Eigen::Quaterniond(Eigen::AngleAxisd(angle, axis)) * v.cam_from_world.rotation;
         v.cam_from_world = hs::Rigid3(rotation.normalized(), -(rotation.normalized() * centre));
       }

@@ -4,6 +4,7 @@
 
 #include <Eigen/Eigenvalues>
 #include <limits>
+#include <memory>
 #include <opencv2/imgproc.hpp>
 #include <cmath>
 #include <cstdio>
@@ -482,7 +483,10 @@ HandFitResult fit_hand(const std::vector<PosedCamera>& views,
   problem_options.enable_fast_removal = true;
   ceres::Problem problem(problem_options);
   // One loss for every landmark, rescaled as the residuals' spread is re-estimated.
-  auto* loss = new ceres::LossFunctionWrapper(new ceres::CauchyLoss(1.0), ceres::TAKE_OWNERSHIP);
+  // The problem owns it once a residual uses it; until then (an error, or no detections) we do.
+  auto loss_owner = std::make_unique<ceres::LossFunctionWrapper>(new ceres::CauchyLoss(1.0),
+                                                                 ceres::TAKE_OWNERSHIP);
+  ceres::LossFunctionWrapper* loss = loss_owner.get();
   double* palm = p.palm.data();
   double* thumb = p.thumb.data();
   double* offsets = p.offsets.data();
@@ -531,6 +535,7 @@ HandFitResult fit_hand(const std::vector<PosedCamera>& views,
             loss, palm, p.fingers[f].data(), offsets);
       }
       landmark_blocks.push_back(id);
+      loss_owner.release();
     }
   }
   result.observations = static_cast<int>(landmark_blocks.size());

@@ -25,7 +25,7 @@ Observations project(const std::vector<PosedCamera>& views, const HandParameters
   for (int v = 0; v < static_cast<int>(views.size()); ++v) {
     for (int l = 0; l < 21; ++l) {
       Eigen::Vector2d pixel = views[v].camera.img_from_cam(views[v].cam_from_world * landmarks[l]);
-      pixel += Eigen::Vector2d(noise(rng), noise(rng));
+      pixel += Eigen::Vector2d{noise(rng), noise(rng)};
       out[l].push_back({v, pixel, 1.0});
     }
   }
@@ -37,7 +37,7 @@ Start perturbed_start(const HandParameters& truth, double spread, std::mt19937& 
   std::uniform_real_distribution<double> d(-spread, spread);
   const auto landmarks = predicted_landmarks(truth, Handedness::kRight);
   Start start;
-  for (int l = 0; l < 21; ++l) start[l] = landmarks[l] + Eigen::Vector3d(d(rng), d(rng), d(rng));
+  for (int l = 0; l < 21; ++l) start[l] = landmarks[l] + Eigen::Vector3d{d(rng), d(rng), d(rng)};
   return start;
 }
 

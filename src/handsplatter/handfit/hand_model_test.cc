@@ -120,7 +120,8 @@ TEST(HandModel, ParametersFromPointsInvertTheKinematics) {
   std::uniform_real_distribution<double> flex(-20, 95), abd(-15, 15), thumb(-10, 50);
   for (Handedness hand : {Handedness::kRight, Handedness::kLeft}) {
     for (int trial = 0; trial < 20; ++trial) {
-      HandParameters p = testing::test_hand(flex(rng), flex(rng), flex(rng), thumb(rng), thumb(rng));
+      const std::array<double, 5> a{flex(rng), flex(rng), flex(rng), thumb(rng), thumb(rng)};
+      HandParameters p = testing::test_hand(a[0], a[1], a[2], a[3], a[4]);
       for (auto& f : p.fingers) {
         f[kAbduction] = abd(rng) * kDeg;
         f[kMcpFlexion] = flex(rng) * kDeg;

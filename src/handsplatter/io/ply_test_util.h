@@ -4,6 +4,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <cmath>
 #include <cstring>
 #include <sstream>
 #include <string>
@@ -30,14 +31,17 @@ inline void put_binary(std::string& out, const std::string& type, double v, bool
     std::memcpy(bytes, &x, sizeof(x));
     size = sizeof(x);
   };
+  // Integers wrap from the rounded value: a float outside the type's range (a test may store
+  // any row as any type) must not be undefined behaviour.
+  const auto whole = static_cast<std::int64_t>(std::llround(v));
   if (type == "float" || type == "float32") store(static_cast<float>(v));
   else if (type == "double" || type == "float64") store(v);
-  else if (type == "uchar" || type == "uint8") store(static_cast<std::uint8_t>(v));
-  else if (type == "char" || type == "int8") store(static_cast<std::int8_t>(v));
-  else if (type == "short" || type == "int16") store(static_cast<std::int16_t>(v));
-  else if (type == "ushort" || type == "uint16") store(static_cast<std::uint16_t>(v));
-  else if (type == "int" || type == "int32") store(static_cast<std::int32_t>(v));
-  else if (type == "uint" || type == "uint32") store(static_cast<std::uint32_t>(v));
+  else if (type == "uchar" || type == "uint8") store(static_cast<std::uint8_t>(whole));
+  else if (type == "char" || type == "int8") store(static_cast<std::int8_t>(whole));
+  else if (type == "short" || type == "int16") store(static_cast<std::int16_t>(whole));
+  else if (type == "ushort" || type == "uint16") store(static_cast<std::uint16_t>(whole));
+  else if (type == "int" || type == "int32") store(static_cast<std::int32_t>(whole));
+  else if (type == "uint" || type == "uint32") store(static_cast<std::uint32_t>(whole));
   const bool swap = big == (std::endian::native == std::endian::little);
   for (int i = 0; swap && i < size / 2; ++i) std::swap(bytes[i], bytes[size - 1 - i]);
   out.append(bytes, static_cast<std::size_t>(size));

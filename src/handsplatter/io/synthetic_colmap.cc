@@ -45,8 +45,8 @@ ColmapModel make_synthetic_colmap_model(const SyntheticColmapOptions& options) {
     ColmapImage image;
     image.camera_id = static_cast<std::uint32_t>(i % options.num_cameras + 1);
     image.name = "view_" + std::to_string(1000 + i) + ".jpg";
-    const Eigen::Quaterniond q(gaussian(rng), gaussian(rng), gaussian(rng), gaussian(rng));
-    image.cam_from_world = Rigid3(q.normalized(), Eigen::Vector3d(unit(rng), unit(rng), 4 + unit(rng)));
+    const Eigen::Quaterniond q{gaussian(rng), gaussian(rng), gaussian(rng), gaussian(rng)};
+    image.cam_from_world = Rigid3(q.normalized(), Eigen::Vector3d{unit(rng), unit(rng), 4 + unit(rng)});
     model.images[static_cast<std::uint32_t>(2 * i + 1)] = image;  // ids need not be dense
   }
 
@@ -57,7 +57,7 @@ ColmapModel make_synthetic_colmap_model(const SyntheticColmapOptions& options) {
   for (int p = 0; p < options.num_points; ++p) {
     const std::uint64_t point_id = 10 + 3 * static_cast<std::uint64_t>(p);
     ColmapPoint3D point;
-    point.xyz = Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    point.xyz = Eigen::Vector3d{unit(rng), unit(rng), unit(rng)};
     for (auto& c : point.rgb) c = static_cast<std::uint8_t>(rng() & 0xff);
     point.error = 0.5 * (unit(rng) + 1);
     std::shuffle(image_ids.begin(), image_ids.end(), rng);
@@ -66,13 +66,13 @@ ColmapModel make_synthetic_colmap_model(const SyntheticColmapOptions& options) {
       ColmapImage& image = model.images[image_ids[static_cast<std::size_t>(k)]];
       point.track.push_back({image_ids[static_cast<std::size_t>(k)],
                              static_cast<std::uint32_t>(image.points2d.size())});
-      image.points2d.push_back({Eigen::Vector2d(pixel(rng), pixel(rng)), point_id});
+      image.points2d.push_back({Eigen::Vector2d{pixel(rng), pixel(rng)}, point_id});
     }
     model.points3d[point_id] = std::move(point);
   }
   for (auto& [id, image] : model.images) {
     for (int k = 0; k < options.unmatched_per_image; ++k) {
-      image.points2d.push_back({Eigen::Vector2d(pixel(rng), pixel(rng)), kInvalidPoint3DId});
+      image.points2d.push_back({Eigen::Vector2d{pixel(rng), pixel(rng)}, kInvalidPoint3DId});
     }
   }
   return model;

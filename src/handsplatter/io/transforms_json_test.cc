@@ -68,8 +68,8 @@ TEST(TransformsJson, RoundTripAgainstKnownColmapPoses) {
   file["frames"] = json::array();
   std::vector<Rigid3> poses;
   for (int i = 0; i < 6; ++i) {
-    const Rigid3 cam_from_world(Eigen::Quaterniond(g(rng), g(rng), g(rng), g(rng)).normalized(),
-                                Eigen::Vector3d(g(rng), g(rng), 4 + g(rng)));
+    const Rigid3 cam_from_world(Eigen::Quaterniond{g(rng), g(rng), g(rng), g(rng)}.normalized(),
+                                Eigen::Vector3d{g(rng), g(rng), 4 + g(rng)});
     poses.push_back(cam_from_world);
     Eigen::Matrix4d c2w = Eigen::Matrix4d::Identity();
     c2w.topRows<3>() = cam_from_world.inverse().matrix();

@@ -12,9 +12,9 @@ hs_library(nn_testing
     testing/reference_ops.cc
   DEPS hs::nn)
 
-hs_test(ops SOURCES ops_test.cc DEPS hs::nn_testing)
-hs_test(models SOURCES model_test.cc DEPS hs::nn_testing nlohmann_json::nlohmann_json)
+hs_test(ops SOURCES ops_test.cc DEPS hs::nn_testing TSAN)
+hs_test(models SOURCES model_test.cc DEPS hs::nn_testing nlohmann_json::nlohmann_json TSAN)
 hs_test(reader SOURCES reader_test.cc DEPS hs::nn_testing)
 # The seeds (fuzz_corpus/) are also checked by reader_test.
 hs_fuzzer(model SOURCES model_fuzz.cc DEPS hs::nn SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_corpus)
-hs_test(worker_pool SOURCES worker_pool_test.cc DEPS hs::nn)
+hs_test(worker_pool SOURCES worker_pool_test.cc DEPS hs::nn TSAN)

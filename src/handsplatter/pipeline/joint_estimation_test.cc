@@ -77,7 +77,7 @@ struct Scene {
       o.presence = 0.95;
       for (int l = 0; l < 21; ++l) {
         o.pixels[l] = views[v].camera.img_from_cam(views[v].cam_from_world * seen[l]) +
-                      Eigen::Vector2d(noise(rng), noise(rng));
+                      Eigen::Vector2d{noise(rng), noise(rng)};
       }
       observations.push_back(o);
     }

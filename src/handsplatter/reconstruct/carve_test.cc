@@ -38,13 +38,13 @@ struct Scene {
     std::mt19937 rng(7);
     std::normal_distribution<float> gauss;
     for (int i = 0; i < 500; ++i) {  // on the ball, slightly inside
-      Eigen::Vector3f p(gauss(rng), gauss(rng), gauss(rng));
+      Eigen::Vector3f p{gauss(rng), gauss(rng), gauss(rng)};
       points.push_back(p.normalized() * static_cast<float>(kBallRadius * 0.95));
     }
     ball_points = points.size();
     std::uniform_real_distribution<float> table(-1.0f, 1.0f);
     for (int i = 0; i < 500; ++i) {  // a "table" below the ball, outside every silhouette
-      const Eigen::Vector3f p(table(rng), table(rng), -0.5f);
+      const Eigen::Vector3f p{table(rng), table(rng), -0.5f};
       if (p.head<2>().norm() > 0.45f) points.push_back(p);
     }
   }

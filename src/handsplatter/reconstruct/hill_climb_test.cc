@@ -20,8 +20,8 @@ std::vector<Eigen::Vector3f> finger_shell(int count, double radius, unsigned see
   std::vector<Eigen::Vector3f> points;
   for (int i = 0; i < count; ++i) {
     const double t = around(rng);
-    points.emplace_back(along(rng), radius * std::cos(t) + noise(rng),
-                        radius * std::sin(t) + noise(rng));
+    points.push_back(Eigen::Vector3d{along(rng), radius * std::cos(t) + noise(rng),
+                                     radius * std::sin(t) + noise(rng)}.cast<float>());
   }
   return points;
 }
@@ -42,7 +42,7 @@ TEST(HillClimb, KdTreeDensityMatchesBruteForce) {
   std::mt19937 rng(3);
   std::uniform_real_distribution<double> where(-0.5, 0.5);
   for (int i = 0; i < 50; ++i) {
-    const Eigen::Vector3d x(where(rng), 0.1 * where(rng), 0.1 * where(rng));
+    const Eigen::Vector3d x{where(rng), 0.1 * where(rng), 0.1 * where(rng)};
     for (double r : {0.005, 0.015, 0.03}) {
       EXPECT_EQ(field.density(x, r), density_brute_force(points, frame, x, r));
     }

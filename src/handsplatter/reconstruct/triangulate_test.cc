@@ -18,7 +18,7 @@ std::vector<LandmarkObservation> observe(const std::vector<PosedCamera>& views,
   std::vector<LandmarkObservation> observations;
   for (int v = 0; v < static_cast<int>(views.size()); ++v) {
     const auto pixel = project_into_image(views[v], point);
-    if (pixel) observations.push_back({v, *pixel + Eigen::Vector2d(noise(rng), noise(rng)), 0.9});
+    if (pixel) observations.push_back({v, *pixel + Eigen::Vector2d{noise(rng), noise(rng)}, 0.9});
   }
   return observations;
 }
@@ -67,9 +67,9 @@ TEST(Triangulate, PaperMedianOfSupportedHandPoints) {
   std::mt19937 rng(4);
   std::normal_distribution<float> spread(0.0f, 0.005f);
   for (int i = 0; i < 400; ++i) {
-    cloud.push_back(joint.cast<float>() + Eigen::Vector3f(spread(rng), spread(rng), spread(rng)));
+    cloud.push_back(joint.cast<float>() + Eigen::Vector3f{spread(rng), spread(rng), spread(rng)});
     cloud.push_back(Eigen::Vector3f(-0.2f, 0.1f, 0.05f) +
-                    Eigen::Vector3f(spread(rng), spread(rng), spread(rng)));
+                    Eigen::Vector3f{spread(rng), spread(rng), spread(rng)});
   }
   const auto observations = observe(views, joint, 0.0, 5);
   const auto result = triangulate_paper(cloud, views, observations, PaperTriangulationOptions{});

@@ -60,7 +60,7 @@ TEST(LandmarkGrabCut, RecoversADrawnHand) {
   auto noisy = landmarks;
   std::mt19937 rng(5);
   std::normal_distribution<double> noise(0.0, 3.0);
-  for (auto& l : noisy) l += Eigen::Vector2d(noise(rng), noise(rng));
+  for (auto& l : noisy) l += Eigen::Vector2d{noise(rng), noise(rng)};
   const cv::Mat mask = segment_hand(image, noisy, LandmarkGrabCutOptions{});
   ASSERT_EQ(mask.type(), CV_8UC1);
   ASSERT_EQ(mask.size(), image.size());

@@ -3,7 +3,7 @@ hs_library(splat
           cloud_ops.cc adam.cc densify.cc dataset.cc init.cc trainer.cc metrics.cc geometry.cc
   DEPS hs::core hs::io)
 
-hs_test(rasterize SOURCES rasterize_test.cc DEPS hs::splat)
+hs_test(rasterize SOURCES rasterize_test.cc DEPS hs::splat TSAN)
 hs_test(ssim SOURCES ssim_test.cc DEPS hs::splat)
 hs_test(trainer SOURCES trainer_test.cc DEPS hs::splat)
 hs_test(geometry SOURCES geometry_test.cc DEPS hs::splat)

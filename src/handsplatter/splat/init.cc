@@ -60,7 +60,7 @@ void random_points(const Dataset& data, const std::vector<std::size_t>& frames, 
   const ViewedRegion region = viewed_region(data, frames);
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   for (std::size_t tries = 0; points.size() < count && tries < count * kTriesPerPoint; ++tries) {
-    Eigen::Vector3d d(unit(rng), unit(rng), unit(rng));
+    Eigen::Vector3d d{unit(rng), unit(rng), unit(rng)};
     if (d.squaredNorm() > 1) continue;
     const Eigen::Vector3f p = (region.centre + region.radius * d).cast<float>();
     std::array<std::uint8_t, 3> rgb{};

@@ -4,4 +4,4 @@ hs_library(study
 
 hs_test(layout SOURCES study_test.cc DEPS hs::study)
 # Runs the real snakemake and build/handsplatter on three small hands (about 3 minutes).
-hs_test(workflow SOURCES workflow_test.cc DEPS hs::study hs::synth TIMEOUT 900)
+hs_test(workflow SOURCES workflow_test.cc DEPS hs::study hs::synth TIMEOUT 900 LABEL integration)
