@@ -27,6 +27,11 @@ grep -q '"printed_ci"' "$agreement_dir/out/a.json" || { echo "FAIL: agreement JS
 [[ -s $agreement_dir/plots/bland_altman_all.svg && -s $agreement_dir/plots/bland_altman_finger-joint_small_PIP.svg ]] ||
   { echo "FAIL: Bland-Altman SVGs missing"; ls "$agreement_dir/plots"; fail=1; }
 
+check "agreement: an unknown grouping" 2 "$bin" agreement --reference "$agreement_dir/ref.csv" \
+  --measured "$agreement_dir/meas.csv" --by finger,hand
+grep -q "^handsplatter: unknown grouping 'hand' (use finger, joint, finger-joint): --by$" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: agreement: the grouping error names --by"; cat /tmp/hs_cli_err.$$; fail=1; }
+
 check "agreement: --ci approx" 0 "$bin" agreement --reference "$agreement_dir/ref.csv" \
   --measured "$agreement_dir/meas.csv" --ci approx
 grep -q "approximate (Bland & Altman 1999)" /tmp/hs_cli_out.$$ || { echo "FAIL: --ci approx not stated"; fail=1; }

@@ -18,6 +18,14 @@ grep -q "skipping .*broken.jpg" /tmp/hs_cli_err.$$ || { echo "FAIL: measure: no 
 [[ $(ls "$measure_tmp/junk" | wc -l) == 2 ]] || { echo "FAIL: measure wrote into the photo folder"; fail=1; }
 check "measure: output inside the photos is refused" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/junk/out"
 check "measure: bad carving fraction" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out4" --carve-fraction 1.5
+# The library names the setting; the CLI names the flag it was given by.
+grep -q "^handsplatter: the carving fraction must be in (0, 1\]: --carve-fraction$" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: measure: a bad option's error names its flag"; cat /tmp/hs_cli_err.$$; fail=1; }
+check "measure: bad QC view count" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out4" --qc-min-views 1
+grep -q ": --qc-min-views$" /tmp/hs_cli_err.$$ || { echo "FAIL: measure: the QC error names its flag"; cat /tmp/hs_cli_err.$$; fail=1; }
+check "measure: no training iterations" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out4" --iterations 0
+grep -q "^handsplatter: training needs at least 1 iteration: --iterations$" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: measure: the trainer's error names its flag"; cat /tmp/hs_cli_err.$$; fail=1; }
 check "measure: bad triangulation name" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out5" --triangulation magic
 printf 'not a video' > "$measure_tmp/hand.mov"
 check "measure: a broken video" 1 "$bin" measure "$measure_tmp/hand.mov" --out "$measure_tmp/out6"

@@ -15,6 +15,11 @@ check "synth: an existing capture is not overwritten" 1 "$bin" synth --out "$syn
 check "synth: unknown pose is a usage error" 2 "$bin" synth --out "$synth_dir/x" --pose dab
 check "synth: bad size is a usage error" 2 "$bin" synth --out "$synth_dir/x" --size 640by480
 check "synth: skin tone 7 is a usage error" 2 "$bin" synth --out "$synth_dir/x" --skin-tone 7
+grep -q ": --skin-tone$" /tmp/hs_cli_err.$$ || { echo "FAIL: synth: the skin-tone error names its flag"; cat /tmp/hs_cli_err.$$; fail=1; }
+check "synth: a 8x8 image is a usage error" 2 "$bin" synth --out "$synth_dir/x" --size 8x8
+grep -q "image size must be between.*: --size$" /tmp/hs_cli_err.$$ || { echo "FAIL: synth: the size error names --size"; cat /tmp/hs_cli_err.$$; fail=1; }
+check "synth-cohort: no subjects is a usage error" 2 "$bin" synth-cohort --out "$synth_dir/x" --n 0
+grep -q ": --n$" /tmp/hs_cli_err.$$ || { echo "FAIL: synth-cohort: the size error names --n"; cat /tmp/hs_cli_err.$$; fail=1; }
 check "synth: --hand must be left or right" 2 "$bin" synth --out "$synth_dir/x" --hand both
 echo '{"index": {"PIP": 175}}' >"$synth_dir/impossible.json"
 check "synth: an impossible pose file is an error" 1 "$bin" synth --out "$synth_dir/x" \

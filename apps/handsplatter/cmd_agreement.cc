@@ -20,6 +20,7 @@
 #include "handsplatter/stats/agreement.h"
 #include "handsplatter/stats/agreement_output.h"
 #include "handsplatter/stats/bland_altman_plot.h"
+#include "flags.h"
 
 extern char** environ;
 
@@ -144,33 +145,33 @@ void register_agreement(CLI::App& app) {
   cmd->footer(
       "Both CSVs have columns subject,finger,joint,angle_deg (hand optional, others ignored); an "
       "empty angle_deg excludes a row. Difference = measured - reference, in degrees.");
-  cmd->add_option("--reference", args->reference, "Reference angles CSV (e.g. goniometer)")
+  add_bound(*cmd, "--reference", args->reference, "Reference angles CSV (e.g. goniometer)")
       ->required();
-  cmd->add_option("--measured", args->measured, "Measured angles CSV (e.g. HandSplatter)")
+  add_bound(*cmd, "--measured", args->measured, "Measured angles CSV (e.g. HandSplatter)")
       ->required();
-  cmd->add_option("--by", args->by,
+  add_bound(*cmd, "--by", args->by,
                   "Groupings besides all pairs: comma list of finger, joint, finger-joint")
       ->capture_default_str();
-  cmd->add_option("--ci", args->ci,
+  add_bound(*cmd, "--ci", args->ci,
                   "Interval of the limits shown on the terminal and the plots: exact (Carkeet "
                   "2015), approx (Bland & Altman 1999) or approx1986 (their Lancet rule); CSV "
                   "and JSON hold exact and approximate")
       ->check(CLI::IsMember({"exact", "approx", "approx1986"}))
       ->capture_default_str();
-  cmd->add_option("--repeated", args->repeated,
+  add_bound(*cmd, "--repeated", args->repeated,
                   "Estimator of the repeated-measures limits (the joints of a hand are not "
                   "independent): ba2007 (Bland & Altman 2007, every pair weighted alike) or zou2013 "
                   "(Zou 2013, every hand weighted alike; SimplyAgree's agree_nest). They differ "
                   "when hands have different numbers of joints, e.g. after QC exclusions")
       ->check(CLI::IsMember({"ba2007", "zou2013"}))
       ->capture_default_str();
-  cmd->add_option("--agreement", args->agreement, "Share of differences inside the limits")
+  add_bound(*cmd, "--agreement", args->agreement, "Share of differences inside the limits")
       ->capture_default_str();
-  cmd->add_option("--confidence", args->confidence, "Level of every confidence interval")
+  add_bound(*cmd, "--confidence", args->confidence, "Level of every confidence interval")
       ->capture_default_str();
-  cmd->add_option("--csv", args->csv, "Write one row per group to this CSV file");
-  cmd->add_option("--json", args->json, "Write every statistic to this JSON file");
-  cmd->add_option("--plot", args->plot_dir,
+  add_bound(*cmd, "--csv", args->csv, "Write one row per group to this CSV file");
+  add_bound(*cmd, "--json", args->json, "Write every statistic to this JSON file");
+  add_bound(*cmd, "--plot", args->plot_dir,
                   "Write Bland-Altman plots (SVG, and PNG when ImageMagick is installed) here");
   cmd->callback([args] { run(*args); });
 }

@@ -13,6 +13,7 @@
 #include "handsplatter/stats/angle_table.h"
 #include "handsplatter/synth/capture.h"
 #include "measure_options.h"
+#include "flags.h"
 
 namespace hs::cli {
 
@@ -66,15 +67,15 @@ void register_demo(CLI::App& app) {
       "Render a synthetic hand with known joint angles, measure it from its photos alone, and "
       "print the measured angles beside the true ones.");
   auto args = std::make_shared<DemoArgs>();
-  cmd->add_option("--out,-o", args->out, "Folder for the capture and the measurement")
+  add_bound(*cmd, "--out,-o", args->out, "Folder for the capture and the measurement")
       ->capture_default_str();
-  cmd->add_option("--views", args->views, "Photos along the arc (15-30)")->capture_default_str();
-  cmd->add_option("--size", args->size, "Photo size WxH")->capture_default_str();
-  cmd->add_option("--seed", args->seed, "Seed of the synthetic capture")->capture_default_str();
+  add_bound(*cmd, "--views", args->views, "Photos along the arc (15-30)")->capture_default_str();
+  add_bound(*cmd, "--size", args->size, "Photo size WxH")->capture_default_str();
+  add_bound(*cmd, "--seed", args->seed, "Seed of the synthetic capture")->capture_default_str();
   cmd->add_flag("--splats", args->splats,
                 "Also train the Gaussian splats and carve the hand cloud (the cloud methods in "
                 "angles_all.csv; the default method does not read them)");
-  cmd->add_option("--iterations", args->iterations, "Splat training iterations (with --splats)")
+  add_bound(*cmd, "--iterations", args->iterations, "Splat training iterations (with --splats)")
       ->capture_default_str();
   cmd->callback([args] {
     CaptureOptions capture;
@@ -103,7 +104,7 @@ void register_demo(CLI::App& app) {
     options.splats = args->splats;
     options.train.iterations = args->iterations;
     const auto measure_dir = out / "measure";
-    const nlohmann::json result = run_measure(capture_dir / "images", measure_dir, options);
+    const MeasureResult result = run_measure(capture_dir / "images", measure_dir, options);
     print_angle_table(result);
     print_comparison(capture_dir / "truth" / "angles.csv", measure_dir / "angles.csv");
     log_info("demo: the measurement is in " + measure_dir.string() + " (open " +

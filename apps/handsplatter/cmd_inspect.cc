@@ -24,6 +24,7 @@
 #include "handsplatter/io/splat_ply.h"
 #include "handsplatter/io/transforms_json.h"
 #include "handsplatter/sfm/pose_error.h"
+#include "flags.h"
 
 namespace hs::cli {
 
@@ -264,9 +265,9 @@ void register_inspect(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "inspect",
       "Summarise a COLMAP model folder, a splat / point / mesh .ply or a transforms.json");
-  cmd->add_option("PATH", args->path, "COLMAP model folder (e.g. sparse/0), .ply or .json file")
+  add_bound(*cmd, "PATH", args->path, "COLMAP model folder (e.g. sparse/0), .ply or .json file")
       ->required();
-  cmd->add_option("--truth", args->truth,
+  add_bound(*cmd, "--truth", args->truth,
                   "A COLMAP model with the true poses of the same photos (e.g. a synthetic "
                   "capture's truth/): print each view's camera centre and rotation error after the "
                   "best similarity")

@@ -19,6 +19,7 @@
 #include "handsplatter/core/log.h"
 #include "handsplatter/hands/hand_landmarker.h"
 #include "handsplatter/hands/hands_json.h"
+#include "flags.h"
 
 namespace hs::cli {
 
@@ -97,23 +98,23 @@ void register_landmarks(CLI::App& app) {
       "landmarks",
       "MediaPipe Hands landmarks of each image: one JSON line per image (image, width, height, "
       "hands with handedness, 21 normalised landmarks and 21 world landmarks in metres)");
-  cmd->add_option("--model", args->model, "Model complexity: full (default) or lite")
+  add_bound(*cmd, "--model", args->model, "Model complexity: full (default) or lite")
       ->check(CLI::IsMember({"full", "lite"}));
-  cmd->add_option("--max-hands", args->options.max_hands, "Most hands reported per image")
+  add_bound(*cmd, "--max-hands", args->options.max_hands, "Most hands reported per image")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--min-detection-confidence", args->options.min_detection_confidence,
+  add_bound(*cmd, "--min-detection-confidence", args->options.min_detection_confidence,
                   "Palm detector score threshold")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  cmd->add_option("--min-presence-confidence", args->options.min_presence_confidence,
+  add_bound(*cmd, "--min-presence-confidence", args->options.min_presence_confidence,
                   "Landmark model hand-presence threshold")
       ->check(CLI::Range(0.0, 1.0))
       ->capture_default_str();
-  cmd->add_option("--dump", args->dump,
+  add_bound(*cmd, "--dump", args->dump,
                   "Write each image's palm-model input, hand crops and trace.json (palms, rects) "
                   "into this folder");
-  cmd->add_option("images", args->images, "Image files (JPEG, PNG, TIFF, BMP, WebP)")
+  add_bound(*cmd, "images", args->images, "Image files (JPEG, PNG, TIFF, BMP, WebP)")
       ->required();
   cmd->callback([args] { run_landmarks(*args); });
 }

@@ -8,6 +8,7 @@
 #include "handsplatter/core/log.h"
 #include "handsplatter/pipeline/measure.h"
 #include "measure_options.h"
+#include "flags.h"
 
 namespace hs::cli {
 
@@ -17,11 +18,11 @@ void register_measure(CLI::App& app) {
       "Measure the joint angles of one hand from its photos (15-30 views along a 180 degree arc, "
       "palmar to dorsal, the hand resting ulnar side down), or from a video filmed along that arc.");
   auto args = std::make_shared<MeasureArgs>();
-  cmd->add_option("photos", args->photos,
+  add_bound(*cmd, "photos", args->photos,
                   "Folder of photos of one hand, or a video file (.mp4 .mov .m4v .mkv .webm .avi) "
                   "sweeping round it; never written to")
       ->required();
-  cmd->add_option("--out,-o", args->out,
+  add_bound(*cmd, "--out,-o", args->out,
                   "Workspace folder: stages, angles.csv, angles_all.csv, result.json, report.html, PLYs. "
                   "Re-running skips stages whose inputs have not changed")
       ->required();
@@ -32,7 +33,7 @@ void register_measure(CLI::App& app) {
       "reason in the qc column.");
   cmd->callback([args] {
     const MeasureOptions options = resolve_measure_options(*args);
-    const nlohmann::json result = run_measure(args->photos, args->out, options);
+    const MeasureResult result = run_measure(args->photos, args->out, options);
     print_angle_table(result);
     log_info("results in " + args->out + " (angles.csv, angles_all.csv, result.json, report.html)");
   });

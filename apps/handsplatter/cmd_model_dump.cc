@@ -12,6 +12,7 @@
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/image.h"
 #include "handsplatter/nn/interpreter.h"
+#include "flags.h"
 
 namespace hs::cli {
 
@@ -88,8 +89,8 @@ void run_model_dump(const ModelDumpArgs& args) {
 void register_model_dump(CLI::App& app) {
   auto args = std::make_shared<ModelDumpArgs>();
   CLI::App* cmd = app.add_subcommand("model-dump", "List a .tflite model's operators; with --image, every layer's output range");
-  cmd->add_option("model", args->model, "the .tflite file")->required();
-  cmd->add_option("--image", args->image, "run the model on this image, resized to its input, and print each layer");
+  add_bound(*cmd, "model", args->model, "the .tflite file")->required();
+  add_bound(*cmd, "--image", args->image, "run the model on this image, resized to its input, and print each layer");
   cmd->callback([args] { run_model_dump(*args); });
 }
 

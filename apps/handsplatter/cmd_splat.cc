@@ -19,6 +19,7 @@
 #include "handsplatter/splat/metrics.h"
 #include "handsplatter/splat/rasterize.h"
 #include "handsplatter/splat/trainer.h"
+#include "flags.h"
 
 namespace hs::cli {
 namespace {
@@ -127,12 +128,12 @@ void run_eval(const SplatArgs& a) {
 }
 
 void add_max_size(CLI::App* cmd, SplatArgs& a) {
-  cmd->add_option("--max-size", a.max_size, "Longest image side in pixels (images are scaled down to it)")
+  add_bound(*cmd, "--max-size", a.max_size, "Longest image side in pixels (images are scaled down to it)")
       ->capture_default_str();
 }
 
 void add_holdout(CLI::App* cmd, SplatArgs& a) {
-  cmd->add_option("--holdout", a.train.holdout_every,
+  add_bound(*cmd, "--holdout", a.train.holdout_every,
                   "Hold out every Nth view (0, 8, 16, ...) for evaluation; 0 = none")
       ->capture_default_str();
 }
@@ -145,37 +146,37 @@ void register_splat(CLI::App& app) {
   splat->require_subcommand(1);
 
   CLI::App* train = splat->add_subcommand("train", "Train splats on photos with known cameras");
-  train->add_option("--images", args->images, "Folder of photos named as in the COLMAP model")->required();
-  train->add_option("--colmap", args->colmap, "COLMAP model folder (PINHOLE / SIMPLE_PINHOLE cameras)")->required();
-  train->add_option("--out", args->out, "Output .ply (standard 3DGS layout)")->required();
-  train->add_option("--iterations", args->train.iterations, "Training steps")->capture_default_str();
-  train->add_option("--masks", args->masks, "Hand masks (same file names): train alpha to them");
-  train->add_option("--sh-degree", args->train.sh_degree, "Spherical harmonics degree 0-3")->capture_default_str();
+  add_bound(*train, "--images", args->images, "Folder of photos named as in the COLMAP model")->required();
+  add_bound(*train, "--colmap", args->colmap, "COLMAP model folder (PINHOLE / SIMPLE_PINHOLE cameras)")->required();
+  add_bound(*train, "--out", args->out, "Output .ply (standard 3DGS layout)")->required();
+  add_bound(*train, "--iterations", args->train.iterations, "Training steps")->capture_default_str();
+  add_bound(*train, "--masks", args->masks, "Hand masks (same file names): train alpha to them");
+  add_bound(*train, "--sh-degree", args->train.sh_degree, "Spherical harmonics degree 0-3")->capture_default_str();
   add_max_size(train, *args);
-  train->add_option("--seed", args->train.seed, "Random seed")->capture_default_str();
+  add_bound(*train, "--seed", args->train.seed, "Random seed")->capture_default_str();
   add_holdout(train, *args);
-  train->add_option("--max-splats", args->train.densify.max_splats, "Splat budget")->capture_default_str();
-  train->add_option("--densify-grad", args->train.densify.grad_threshold,
+  add_bound(*train, "--max-splats", args->train.densify.max_splats, "Splat budget")->capture_default_str();
+  add_bound(*train, "--densify-grad", args->train.densify.grad_threshold,
                     "Clone/split splats whose mean image-space gradient (NDC) exceeds this")->capture_default_str();
-  train->add_option("--flatten", args->train.flatten_weight,
+  add_bound(*train, "--flatten", args->train.flatten_weight,
                     "Weight of the flattening term (keeps splat means on the surface)")->capture_default_str();
   train->callback([args] { run_train(*args); });
 
   CLI::App* render = splat->add_subcommand("render", "Render a splat .ply from every camera of a COLMAP model");
-  render->add_option("--ply", args->ply, "Splats (.ply from any 3DGS-compatible trainer)")->required();
-  render->add_option("--colmap", args->colmap, "COLMAP model folder")->required();
-  render->add_option("--out", args->out, "Output folder for the PNGs")->required();
-  render->add_option("--background", args->background, "Background R,G,B in [0, 1]")->capture_default_str();
+  add_bound(*render, "--ply", args->ply, "Splats (.ply from any 3DGS-compatible trainer)")->required();
+  add_bound(*render, "--colmap", args->colmap, "COLMAP model folder")->required();
+  add_bound(*render, "--out", args->out, "Output folder for the PNGs")->required();
+  add_bound(*render, "--background", args->background, "Background R,G,B in [0, 1]")->capture_default_str();
   add_max_size(render, *args);
   render->callback([args] { run_render(*args); });
 
   CLI::App* eval = splat->add_subcommand("eval", "PSNR and SSIM of splats on held-out views");
-  eval->add_option("--ply", args->ply, "Splats .ply")->required();
-  eval->add_option("--colmap", args->colmap, "COLMAP model folder")->required();
-  eval->add_option("--images", args->images, "Folder of photos")->required();
-  eval->add_option("--masks", args->masks, "Score only the hand: photo and render composited onto the background");
-  eval->add_option("--background", args->background, "Background R,G,B in [0, 1]")->capture_default_str();
-  eval->add_option("--mesh", args->mesh,
+  add_bound(*eval, "--ply", args->ply, "Splats .ply")->required();
+  add_bound(*eval, "--colmap", args->colmap, "COLMAP model folder")->required();
+  add_bound(*eval, "--images", args->images, "Folder of photos")->required();
+  add_bound(*eval, "--masks", args->masks, "Score only the hand: photo and render composited onto the background");
+  add_bound(*eval, "--background", args->background, "Background R,G,B in [0, 1]")->capture_default_str();
+  add_bound(*eval, "--mesh", args->mesh,
                    "True surface .ply: also report the distance of opaque hand splats to it (needs --masks)");
   add_max_size(eval, *args);
   add_holdout(eval, *args);

@@ -19,6 +19,7 @@
 #include "handsplatter/report/study_page.h"
 #include "handsplatter/stats/angle_table.h"
 #include "handsplatter/study/study.h"
+#include "flags.h"
 
 namespace hs::cli {
 
@@ -151,41 +152,41 @@ void register_study(CLI::App& app) {
       "hand's workspace, OUT/cohort/angles.csv the cohort's table, OUT/agreement/ and "
       "OUT/sweep/ the scores (with --reference). Run it again to resume or after adding "
       "subjects: only what changed is redone. Arguments after -- go to snakemake.");
-  cmd->add_option("study", args->study, "Study folder or manifest CSV")->required();
-  cmd->add_option("-o,--out", args->out, "Output folder (not inside the study)")->required();
-  cmd->add_option("--reference", args->reference,
+  add_bound(*cmd, "study", args->study, "Study folder or manifest CSV")->required();
+  add_bound(*cmd, "-o,--out", args->out, "Output folder (not inside the study)")->required();
+  add_bound(*cmd, "--reference", args->reference,
                   "Goniometer angles CSV (subject,hand,finger,joint,angle_deg) to score against")
       ->check(CLI::ExistingFile);
-  cmd->add_option("-j,--cores", args->cores,
+  add_bound(*cmd, "-j,--cores", args->cores,
                   "Cores to use: hands run side by side, each given its share of the cores")
       ->check(CLI::PositiveNumber)
       ->capture_default_str();
-  cmd->add_option("--threads-per-hand", args->threads_per_hand,
+  add_bound(*cmd, "--threads-per-hand", args->threads_per_hand,
                   "Threads of each hand's measure (0: the cores split among the hands)")
       ->check(CLI::NonNegativeNumber)
       ->capture_default_str();
-  cmd->add_option("--repeated", args->estimator,
+  add_bound(*cmd, "--repeated", args->estimator,
                   "Repeated-measures limits: ba2007 or zou2013 (see `agreement --help`)")
       ->check(CLI::IsMember({"ba2007", "zou2013"}))
       ->capture_default_str();
-  cmd->add_option("--measure", args->measure,
+  add_bound(*cmd, "--measure", args->measure,
                   "Options for every hand's measure, in one quoted string (e.g. \"--handfit\")");
-  cmd->add_option("--profile", args->profile,
+  add_bound(*cmd, "--profile", args->profile,
                   "A Snakemake profile folder, e.g. workflow/profiles/slurm to run each hand as "
                   "a SLURM job")
       ->check(CLI::ExistingDirectory);
   cmd->add_flag("-n,--dry-run", args->dry_run, "Print the jobs and their resources; run nothing");
-  cmd->add_option("snakemake", args->snakemake_args, "Arguments for snakemake (after --)");
+  add_bound(*cmd, "snakemake", args->snakemake_args, "Arguments for snakemake (after --)");
   cmd->callback([args] { run_study(*args); });
 
   auto page_dir = std::make_shared<fs::path>();
   auto page_out = std::make_shared<fs::path>();
   CLI::App* page = app.add_subcommand("study-page", "The study workflow's last step: study.html");
   page->group("");  // an internal step of `study`
-  page->add_option("folder", *page_dir, "A study's output folder")
+  add_bound(*page, "folder", *page_dir, "A study's output folder")
       ->required()
       ->check(CLI::ExistingDirectory);
-  page->add_option("-o,--out", *page_out, "The page to write")->required();
+  add_bound(*page, "-o,--out", *page_out, "The page to write")->required();
   page->callback([page_dir, page_out] {
     write_text_atomic(*page_out, study_page_html(load_study_page(*page_dir)));
   });

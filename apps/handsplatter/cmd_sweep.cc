@@ -19,6 +19,7 @@
 #include "handsplatter/pipeline/joint_inputs.h"
 #include "handsplatter/stats/angle_table.h"
 #include "handsplatter/stats/limits_of_agreement.h"
+#include "flags.h"
 
 namespace hs::cli {
 
@@ -149,18 +150,18 @@ void register_sweep(CLI::App& app) {
       "Re-run the hill-climbing refinement of finished measure workspaces over a grid of radius "
       "and iterations, and print the paper's Table I against a reference (goniometer) CSV.");
   auto args = std::make_shared<SweepArgs>();
-  cmd->add_option("workspaces", args->workspaces, "Folders written by `handsplatter measure`")
+  add_bound(*cmd, "workspaces", args->workspaces, "Folders written by `handsplatter measure`")
       ->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--reference", args->reference,
+  add_bound(*cmd, "--reference", args->reference,
                   "Reference angles CSV (subject,hand,finger,joint,angle_deg)")
       ->required()->check(CLI::ExistingFile);
-  cmd->add_option("--radii", args->radii, "Hill-climbing radii r (hand lengths)")->capture_default_str();
-  cmd->add_option("--iterations", args->iterations, "Hill-climbing iteration counts")->capture_default_str();
-  cmd->add_option("--triangulation", args->triangulation, "paper or robust")
+  add_bound(*cmd, "--radii", args->radii, "Hill-climbing radii r (hand lengths)")->capture_default_str();
+  add_bound(*cmd, "--iterations", args->iterations, "Hill-climbing iteration counts")->capture_default_str();
+  add_bound(*cmd, "--triangulation", args->triangulation, "paper or robust")
       ->check(CLI::IsMember({"paper", "robust"}))->capture_default_str();
-  cmd->add_option("--definition", args->definition, "Angle definition: paper or anatomical")
+  add_bound(*cmd, "--definition", args->definition, "Angle definition: paper or anatomical")
       ->check(CLI::IsMember({"paper", "anatomical"}))->capture_default_str();
-  cmd->add_option("--csv", args->csv, "Also write the table to this CSV file (one row a setting)");
+  add_bound(*cmd, "--csv", args->csv, "Also write the table to this CSV file (one row a setting)");
   cmd->callback([args] { run_sweep(*args); });
 }
 

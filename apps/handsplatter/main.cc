@@ -6,6 +6,7 @@
 #include <string>
 
 #include "commands.h"
+#include "flags.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/log.h"
 
@@ -61,6 +62,9 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     print_error(e.what(), "command line (see `handsplatter --help`)");
+    return kExitUsage;
+  } catch (const hs::OptionError& e) {
+    print_error(e.what_part(), hs::cli::flag_of(e.field()).value_or(e.where()));
     return kExitUsage;
   } catch (const hs::UsageError& e) {
     print_error(e.what_part(), e.where());

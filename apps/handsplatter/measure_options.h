@@ -25,9 +25,9 @@ struct MeasureArgs {
 
 void add_measure_options(CLI::App& cmd, MeasureArgs& args);
 // Turns the strings into the enums and optionals; hs::UsageError for bad values.
-MeasureOptions resolve_measure_options(const MeasureArgs& args);
+MeasureOptions resolve_measure_options(MeasureArgs& args);
 
 // The default method's angles as a table on stdout.
-void print_angle_table(const nlohmann::json& result);
+void print_angle_table(const MeasureResult& result);
 
 }  // namespace hs::cli

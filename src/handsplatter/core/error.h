@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <utility>
 
 namespace hs {
 
@@ -28,6 +29,20 @@ class Error : public std::runtime_error {
 class UsageError : public Error {
  public:
   using Error::Error;
+};
+
+// A bad value in an options struct, thrown by its check(). The message describes the setting in
+// words and `where` names the struct's member (e.g. "CarveOptions::min_views"); `field` is that
+// member's address, by which a front end that bound it (the CLI binds flags to members) can name
+// its own spelling instead. Libraries never name command-line flags.
+class OptionError : public UsageError {
+ public:
+  OptionError(std::string what, const void* field, std::string member)
+      : UsageError(std::move(what), std::move(member)), field_(field) {}
+  const void* field() const { return field_; }
+
+ private:
+  const void* field_;
 };
 
 // "file.bin at byte 1234", the form every binary parser uses for `where`.

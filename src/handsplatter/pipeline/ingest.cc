@@ -37,7 +37,7 @@ constexpr const char* kHeifAdvice =
 
 IngestedPhotos ingest_photos(const std::filesystem::path& folder,
                              const std::filesystem::path& out_folder, int max_side) {
-  if (max_side < 64) throw UsageError("the image size cap is too small", "--max-size");
+  if (max_side < 64) throw UsageError("the image size cap must be at least 64 pixels", std::to_string(max_side));
   IngestedPhotos result;
   int heif = 0;
   std::set<std::string> taken;

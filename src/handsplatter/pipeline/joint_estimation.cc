@@ -51,14 +51,14 @@ std::optional<EstimationMethod> estimation_method_from_name(std::string_view nam
 
 void JointQcOptions::check() const {
   if (!(max_reprojection_px > 0)) {
-    throw UsageError("the reprojection limit must be positive", "--qc-max-reprojection");
+    throw OptionError("the reprojection limit must be positive", &max_reprojection_px, "JointQcOptions::max_reprojection_px");
   }
   if (!(min_mask_agreement >= 0 && min_mask_agreement <= 1)) {
-    throw UsageError("the mask agreement must be in [0, 1]", "--qc-min-mask-agreement");
+    throw OptionError("the mask agreement must be in [0, 1]", &min_mask_agreement, "JointQcOptions::min_mask_agreement");
   }
-  if (min_views < 2) throw UsageError("at least 2 views are needed", "--qc-min-views");
+  if (min_views < 2) throw OptionError("at least 2 views are needed", &min_views, "JointQcOptions::min_views");
   if (!(min_view_share >= 0 && min_view_share <= 1)) {
-    throw UsageError("the share of agreeing views must be in [0, 1]", "--qc-min-view-share");
+    throw OptionError("the share of agreeing views must be in [0, 1]", &min_view_share, "JointQcOptions::min_view_share");
   }
 }
 

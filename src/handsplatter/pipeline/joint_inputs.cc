@@ -7,6 +7,7 @@
 #include "handsplatter/core/image.h"
 #include "handsplatter/hands/hands_json.h"
 #include "handsplatter/io/splat_ply.h"
+#include "handsplatter/report/measure_result.h"
 
 namespace hs {
 
@@ -77,18 +78,14 @@ JointInputs load_joint_inputs(const std::filesystem::path& workspace) {
 
 WorkspaceSubject load_workspace_subject(const std::filesystem::path& workspace) {
   WorkspaceSubject s;
-  std::ifstream in(workspace / "result.json");
-  if (!in) throw Error("no result.json: run `handsplatter measure` into it first", workspace.string());
-  nlohmann::json result;
-  try {
-    result = nlohmann::json::parse(in);
-  } catch (const nlohmann::json::exception& e) {
-    throw Error(std::string("malformed result.json (") + e.what() + ")", workspace.string());
+  const auto file = workspace / "result.json";
+  if (!std::filesystem::exists(file)) {
+    throw Error("no result.json: measure the photos into this folder first", workspace.string());
   }
-  if (!result.is_object()) throw Error("result.json is not an object", workspace.string());
-  s.name = result.value("subject", "");
-  const auto hand = handedness_from_name(result.value("hand", ""));
-  if (!hand) throw Error("result.json names no hand (left or right)", workspace.string());
+  const MeasureResult result = read_measure_result(file);
+  s.name = result.subject;
+  const auto hand = handedness_from_name(result.hand);
+  if (!hand) throw Error("result.json names no hand (left or right)", file.string());
   s.hand = *hand;
   s.inputs = load_joint_inputs(workspace);
   return s;

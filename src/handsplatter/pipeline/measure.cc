@@ -28,11 +28,11 @@
 namespace hs {
 
 void MeasureOptions::check() const {
-  if (max_size < 256) throw UsageError("the working image size must be at least 256", "--max-size");
+  if (max_size < 256) throw OptionError("the working image size must be at least 256", &max_size, "MeasureOptions::max_size");
   if (colmap_model && transforms) {
-    throw UsageError("give camera poses once: --colmap or --transforms", "--colmap");
+    throw OptionError("give camera poses once: a COLMAP model or a transforms.json, not both", &transforms, "MeasureOptions::transforms");
   }
-  if (min_registered < 3) throw UsageError("at least 3 registered views are needed", "--min-views");
+  if (min_registered < 3) throw OptionError("at least 3 registered views are needed", &min_registered, "MeasureOptions::min_registered");
   landmarker.check();
   video.check();
   colmap.check();
@@ -44,6 +44,7 @@ void MeasureOptions::check() const {
   joints.hill_climb.check();
   joints.finger_fit.check();
   joints.handfit.check();
+  train.validate();
 }
 
 bool MeasureOptions::needs_cloud() const {
@@ -131,8 +132,8 @@ struct RunState {
   std::vector<ReportFigure> figures;     // for report.html, made with the results
   std::vector<std::array<std::uint8_t, 3>> cloud_rgb;  // the hand cloud's colours, for its 3-D view
   SplatCloud hand_splats;                              // the carved splats, for the same view
-  json timings = json::object();
-  json reused = json::object();  // stage -> whether this run found it current and skipped it
+  std::map<std::string, double> timings;
+  std::map<std::string, bool> reused;  // stage -> whether this run found it current and skipped it
   json stages = json::object();
   std::vector<StageKey> keys;          // stage_keys of this run's options and photos
   explicit RunState(const std::filesystem::path& out) : workspace(out) {}
@@ -521,49 +522,48 @@ std::string default_subject(const std::filesystem::path& photos, bool video) {
   return name;
 }
 
-json point_json(const PointEstimate& p) {
-  json j = {{"excluded", p.excluded},
-            {"qc", p.qc},
-            {"views_used", p.triangulated.views_used},
-            {"reprojection_px", p.triangulated.mean_reprojection_px},
-            {"mask_agreement", p.mask_agreement},
-            {"hill_climb_steps", p.hill_climb.steps}};
+ResultPoint result_point(const PointEstimate& p) {
+  ResultPoint r{.excluded = p.excluded,
+                .qc = p.qc,
+                .views_used = p.triangulated.views_used,
+                .mask_agreement = p.mask_agreement,
+                .hill_climb_steps = p.hill_climb.steps};
   if (p.triangulated.valid) {
-    j["position"] = {p.position.x(), p.position.y(), p.position.z()};
-    j["triangulated"] = {p.triangulated.position.x(), p.triangulated.position.y(),
-                         p.triangulated.position.z()};
+    r.reprojection_px = p.triangulated.mean_reprojection_px;
+    r.position = {p.position.x(), p.position.y(), p.position.z()};
+    r.triangulated = {p.triangulated.position.x(), p.triangulated.position.y(),
+                      p.triangulated.position.z()};
   }
-  return j;
+  return r;
 }
 
-json row_json(const MeasuredAngle& r) {
-  return {{"finger", finger_name(r.joint.finger)},
-          {"joint", joint_name(r.joint.joint)},
-          {"angle_deg", r.angle_deg ? json(*r.angle_deg) : json(nullptr)},
-          {"ci95_low", r.ci95_low ? json(*r.ci95_low) : json(nullptr)},
-          {"ci95_high", r.ci95_high ? json(*r.ci95_high) : json(nullptr)},
-          {"method", r.method},
-          {"views", r.views},
-          {"qc", r.qc}};
+ResultAngle result_angle(const MeasuredAngle& r) {
+  return {.finger = std::string(finger_name(r.joint.finger)),
+          .joint = std::string(joint_name(r.joint.joint)),
+          .angle_deg = r.angle_deg,
+          .ci95_low = r.ci95_low,
+          .ci95_high = r.ci95_high,
+          .method = r.method,
+          .views = r.views,
+          .qc = r.qc};
 }
 
-json stage_results(RunState& s, const MeasureOptions& o, const std::filesystem::path& photos) {
+MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::filesystem::path& photos) {
   const std::unique_ptr<DensityField> field = cloud_density(s.joint);
   const Handedness handedness = decide_handedness(s, o);
   const std::string subject = o.subject.empty() ? default_subject(photos, s.video.has_value()) : o.subject;
 
   std::vector<MeasuredAngle> all_rows, default_rows;
-  json estimates = json::object();
+  MeasureResult result;
   HandEstimate default_estimate;
   for (Triangulation t : {Triangulation::kPaper, Triangulation::kRobust}) {
     for (Refinement r : all_refinements()) {
       if (!s.joint.has_cloud && method_needs_cloud(t, r, o.joints)) continue;
       const HandEstimate estimate =
           estimate_from_inputs(s.joint, t, r, field.get(), handedness, o.joints);
-      json points = json::array();
-      for (const auto& p : estimate.points) points.push_back(point_json(p));
-      estimates[std::string(triangulation_name(t)) + "+" + std::string(refinement_name(r))] =
-          points;
+      auto& points =
+          result.points[std::string(triangulation_name(t)) + "+" + std::string(refinement_name(r))];
+      for (const auto& p : estimate.points) points.push_back(result_point(p));
       for (AngleDefinition d : {AngleDefinition::kPaper, AngleDefinition::kAnatomical}) {
         auto rows = angle_rows(estimate, d, handedness, subject);
         if (t == o.triangulation && r == o.refinement && d == o.definition) default_rows = rows;
@@ -587,35 +587,31 @@ json stage_results(RunState& s, const MeasureOptions& o, const std::filesystem::
   write_point_ply(joints, colours, root / "joints.ply");
   s.figures = report_figures(s.joint, s.images, default_estimate);
 
-  json rows = json::array();
-  for (const auto& r : default_rows) rows.push_back(row_json(r));
-  json views = json::array();
+  for (const auto& r : default_rows) result.angles.push_back(result_angle(r));
   for (std::size_t v = 0; v < s.joint.registered.names.size(); ++v) {
-    views.push_back({{"name", s.joint.registered.names[v]},
-                     {"landmarks", landmark_source_name(s.joint.landmarks[v].source)},
-                     {"mask", !s.joint.masks[v].empty()}});
+    result.views.push_back({.name = s.joint.registered.names[v],
+                            .landmarks = std::string(landmark_source_name(s.joint.landmarks[v].source)),
+                            .mask = !s.joint.masks[v].empty()});
   }
-  json result = {{"subject", subject},
-          {"hand", handedness_name(handedness)},
-          {"hand_source", o.hand ? "option" : "mediapipe"},
-          {"default_method", method_name(o.triangulation, o.refinement, o.definition)},
-          {"angles", rows},
-          {"points", estimates},
-          {"views", views},
-          {"results_key", s.key("results")}};
+  result.subject = subject;
+  result.hand = handedness_name(handedness);
+  result.hand_source = o.hand ? "option" : "mediapipe";
+  result.default_method = method_name(o.triangulation, o.refinement, o.definition);
+  result.results_key = s.key("results");
   if (field) {
     const HandFrame& frame = field->frame();
-    result["hand_frame"] = {{"centroid", {frame.centroid.x(), frame.centroid.y(), frame.centroid.z()}},
-                            {"axis", {frame.axis.x(), frame.axis.y(), frame.axis.z()}},
-                            {"length", frame.length}};
+    result.hand_frame = ResultHandFrame{
+        .centroid = {frame.centroid.x(), frame.centroid.y(), frame.centroid.z()},
+        .axis = {frame.axis.x(), frame.axis.y(), frame.axis.z()},
+        .length = frame.length};
   }
   return result;
 }
 
 }  // namespace
 
-json run_measure(const std::filesystem::path& photos, const std::filesystem::path& out,
-                 const MeasureOptions& options) {
+MeasureResult run_measure(const std::filesystem::path& photos, const std::filesystem::path& out,
+                          const MeasureOptions& options) {
   options.check();
   const auto photos_abs = std::filesystem::weakly_canonical(photos);
   const auto out_abs = std::filesystem::weakly_canonical(out);
@@ -654,16 +650,16 @@ json run_measure(const std::filesystem::path& photos, const std::filesystem::pat
     skip_stage(s, "cloud", why);
   }
   const auto start = Clock::now();
-  json result = stage_results(s, options, photos_abs);
+  MeasureResult result = stage_results(s, options, photos_abs);
   s.timings["joints_and_angles"] = seconds_since(start);
-  result["photos"] = photos_abs.string();
-  result["skipped_photos"] = s.photos.skipped;
-  if (s.video) result["video"] = *s.video;
-  result["stages"] = s.stages;
-  result["timings_s"] = s.timings;
-  result["stages_reused"] = s.reused;
-  result["options"] = options;
-  write_text_atomic(out_abs / "result.json", result.dump(2) + "\n");
+  result.photos = photos_abs.string();
+  result.skipped_photos = s.photos.skipped;
+  result.video = s.video;
+  result.stages = s.stages;
+  result.timings_s = s.timings;
+  result.stages_reused = s.reused;
+  result.options = options;
+  write_text_atomic(out_abs / "result.json", measure_result_text(result));
   write_text_atomic(out_abs / "report.html", measure_report_html(result, s.figures, report_cloud(s)));
   return result;
 }

@@ -27,6 +27,7 @@
 #include "handsplatter/hands/hand_landmarker.h"
 #include "handsplatter/pipeline/joint_estimation.h"
 #include "handsplatter/pipeline/view_landmarks.h"
+#include "handsplatter/report/measure_result.h"
 #include "handsplatter/reconstruct/carve.h"
 #include "handsplatter/segment/landmark_grabcut.h"
 #include "handsplatter/sfm/colmap_runner.h"
@@ -98,8 +99,8 @@ struct StageKey {
 std::vector<StageKey> stage_keys(const MeasureOptions& options, const std::string& photos_digest);
 
 // Runs (or resumes) the whole measurement of a folder of photos or a video file (video_file.h's
-// extensions); returns result.json's content.
-nlohmann::json run_measure(const std::filesystem::path& photos, const std::filesystem::path& out,
-                           const MeasureOptions& options);
+// extensions); returns what it wrote to result.json.
+MeasureResult run_measure(const std::filesystem::path& photos, const std::filesystem::path& out,
+                          const MeasureOptions& options);
 
 }  // namespace hs

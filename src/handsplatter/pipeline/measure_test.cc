@@ -48,7 +48,7 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
   std::filesystem::remove_all(out);
   const auto photos = capture() / "images";
   const auto photos_before = std::distance(std::filesystem::directory_iterator(photos), {});
-  const nlohmann::json result = run_measure(photos, out, quick_options());
+  const MeasureResult result = run_measure(photos, out, quick_options());
 
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(photos), {}), photos_before);
   for (const char* file : {"angles.csv", "angles_all.csv", "result.json", "joints.ply", "report.html"}) {
@@ -57,8 +57,10 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
   for (const auto& entry : std::filesystem::directory_iterator(out)) {
     EXPECT_EQ(entry.path().filename().string().find(".partial"), std::string::npos);
   }
-  EXPECT_EQ(result["hand"], "left");  // the capture's hand, from MediaPipe's vote
-  EXPECT_EQ(result["subject"], capture().filename().string()) << "CAPTURE/images is CAPTURE";
+  // result.json is what run_measure returned, and reads back whole.
+  EXPECT_EQ(measure_result_text(read_measure_result(out / "result.json")), measure_result_text(result));
+  EXPECT_EQ(result.hand, "left");  // the capture's hand, from MediaPipe's vote
+  EXPECT_EQ(result.subject, capture().filename().string()) << "CAPTURE/images is CAPTURE";
   std::ifstream report_file(out / "report.html");
   const std::string report((std::istreambuf_iterator<char>(report_file)), {});
   EXPECT_NE(report.find(" of 14 joints measured"), std::string::npos);
@@ -68,10 +70,10 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
     ++figures;
   }
   EXPECT_EQ(figures, 3u) << "the first, middle and last view with a hand";
-  EXPECT_EQ(result["stages"]["poses"]["registered"], 24);
-  EXPECT_GE(result["stages"]["landmarks"]["detected"].get<int>() +
-                result["stages"]["landmarks"]["recovered_from_neighbours"].get<int>() +
-                result["stages"]["landmarks"]["recovered_from_projection"].get<int>(),
+  EXPECT_EQ(result.stages["poses"]["registered"], 24);
+  EXPECT_GE(result.stages["landmarks"]["detected"].get<int>() +
+                result.stages["landmarks"]["recovered_from_neighbours"].get<int>() +
+                result.stages["landmarks"]["recovered_from_projection"].get<int>(),
             17);  // 70% of the views
 
   // Against the truth: every joint measured, and the fingers within a clinically plain range.
@@ -138,11 +140,11 @@ TEST(Measure, DefaultMethodNeedsNoSplats) {
   MeasureOptions plain = quick_options();
   plain.splats = false;
   EXPECT_FALSE(plain.needs_cloud());
-  const nlohmann::json result = run_measure(photos, without, plain);
+  const MeasureResult result = run_measure(photos, without, plain);
   EXPECT_FALSE(std::filesystem::exists(without / "splats"));
   EXPECT_FALSE(std::filesystem::exists(without / "cloud"));
-  EXPECT_TRUE(result["stages"]["splats"].contains("skipped"));
-  EXPECT_FALSE(result["timings_s"].contains("splats"));
+  EXPECT_TRUE(result.stages["splats"].contains("skipped"));
+  EXPECT_FALSE(result.timings_s.contains("splats"));
   EXPECT_EQ(methods_of(without / "angles_all.csv"),
             (std::vector<std::string>{"robust+none+paper", "robust+none+anatomical",
                                       "robust+handfit+paper", "robust+handfit+anatomical"}));

@@ -47,12 +47,13 @@ TEST(MeasureVideo, SweepToAngles) {
   fs::remove_all(out);
   MeasureOptions o;
   o.video.frames = 24;
-  const nlohmann::json result = run_measure(video, out, o);
+  const MeasureResult result = run_measure(video, out, o);
 
   EXPECT_EQ(files_digest({video}), digest_before);
   EXPECT_EQ(std::distance(fs::directory_iterator(sweep()), {}), entries_before) << "nothing beside the video";
-  EXPECT_EQ(result["subject"], "sweep");
-  const TakenFrames taken = result.at("video").get<TakenFrames>();
+  EXPECT_EQ(result.subject, "sweep");
+  ASSERT_TRUE(result.video.has_value());
+  const TakenFrames& taken = *result.video;
   EXPECT_EQ(taken.total_frames, 48);
   EXPECT_EQ(taken.rotation_deg, 90);
   EXPECT_EQ(taken.width, 640) << "the tag turned the stored 480 x 640 frames upright";
@@ -75,8 +76,8 @@ TEST(MeasureVideo, SweepToAngles) {
   EXPECT_LT(mae, 12.0);
 
   // Run again: every stage is reused, and the report says which frames were taken.
-  const nlohmann::json again = run_measure(video, out, o);
-  for (const auto& [stage, reused] : again["stages_reused"].items()) EXPECT_TRUE(reused.get<bool>()) << stage;
+  const MeasureResult again = run_measure(video, out, o);
+  for (const auto& [stage, reused] : again.stages_reused) EXPECT_TRUE(reused) << stage;
   std::ifstream report_file(out / "report.html");
   const std::string report((std::istreambuf_iterator<char>(report_file)), {});
   EXPECT_NE(report.find(taken.frames.front().name), std::string::npos);

@@ -9,11 +9,11 @@ namespace hs {
 
 void CarveOptions::check() const {
   if (!(min_inside_fraction > 0 && min_inside_fraction <= 1)) {
-    throw UsageError("the carving fraction must be in (0, 1]", "--carve-fraction");
+    throw OptionError("the carving fraction must be in (0, 1]", &min_inside_fraction, "CarveOptions::min_inside_fraction");
   }
-  if (min_views < 1) throw UsageError("the carving view count must be at least 1", "--carve-min-views");
+  if (min_views < 1) throw OptionError("the carving view count must be at least 1", &min_views, "CarveOptions::min_views");
   if (!(min_opacity >= 0 && min_opacity < 1)) {
-    throw UsageError("the opacity floor must be in [0, 1)", "--min-opacity");
+    throw OptionError("the opacity floor must be in [0, 1)", &min_opacity, "CarveOptions::min_opacity");
   }
 }
 

@@ -81,6 +81,14 @@ TEST(Carve, OpacityFloorAndChecks) {
   EXPECT_EQ(kept.front(), 1u);
   options.min_inside_fraction = 0;
   EXPECT_THROW(carve_points(scene.points, opacity, scene.views, scene.masks, options), UsageError);
+  // A bad value names the member, by name and by address (which the CLI turns into its flag).
+  try {
+    options.check();
+    ADD_FAILURE() << "no error";
+  } catch (const OptionError& e) {
+    EXPECT_EQ(e.field(), &options.min_inside_fraction);
+    EXPECT_EQ(e.where(), "CarveOptions::min_inside_fraction");
+  }
   std::vector<cv::Mat> wrong_size(scene.masks.size(), cv::Mat(10, 10, CV_8UC1));
   EXPECT_THROW(carve_points(scene.points, {}, scene.views, wrong_size, CarveOptions{}), Error);
 }

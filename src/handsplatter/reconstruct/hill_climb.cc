@@ -10,11 +10,11 @@
 namespace hs {
 
 void HillClimbOptions::check() const {
-  if (!(radius > 0)) throw UsageError("the hill-climbing radius must be positive", "--hc-radius");
-  if (iterations < 0) throw UsageError("the iteration count must be >= 0", "--hc-iterations");
-  if (!(step > 0)) throw UsageError("the step must be positive", "--hc-step");
-  if (directions < 3) throw UsageError("at least 3 directions are needed", "--hc-directions");
-  if (min_density < 0) throw UsageError("the minimum density must be >= 0", "--hc-min-density");
+  if (!(radius > 0)) throw OptionError("the hill-climbing radius must be positive", &radius, "HillClimbOptions::radius");
+  if (iterations < 0) throw OptionError("the iteration count must be >= 0", &iterations, "HillClimbOptions::iterations");
+  if (!(step > 0)) throw OptionError("the step must be positive", &step, "HillClimbOptions::step");
+  if (directions < 3) throw OptionError("at least 3 directions are needed", &directions, "HillClimbOptions::directions");
+  if (min_density < 0) throw OptionError("the minimum density must be >= 0", &min_density, "HillClimbOptions::min_density");
 }
 
 HandFrame hand_frame(const std::vector<Eigen::Vector3f>& points) {

@@ -14,16 +14,16 @@
 namespace hs {
 
 void PaperTriangulationOptions::check() const {
-  if (!(circle_radius_px > 0)) throw UsageError("the circle radius must be positive", "--circle-px");
-  if (min_views < 2) throw UsageError("at least 2 supporting views are needed", "--support-views");
+  if (!(circle_radius_px > 0)) throw OptionError("the circle radius must be positive", &circle_radius_px, "PaperTriangulationOptions::circle_radius_px");
+  if (min_views < 2) throw OptionError("at least 2 supporting views are needed", &min_views, "PaperTriangulationOptions::min_views");
 }
 
 void RobustTriangulationOptions::check() const {
   if (!(inlier_threshold_px > 0)) {
-    throw UsageError("the inlier threshold must be positive", "--inlier-px");
+    throw OptionError("the inlier threshold must be positive", &inlier_threshold_px, "RobustTriangulationOptions::inlier_threshold_px");
   }
-  if (!(huber_px > 0)) throw UsageError("the Huber scale must be positive", "--huber-px");
-  if (min_inlier_views < 2) throw UsageError("at least 2 inlier views are needed", "--min-inliers");
+  if (!(huber_px > 0)) throw OptionError("the Huber scale must be positive", &huber_px, "RobustTriangulationOptions::huber_px");
+  if (min_inlier_views < 2) throw OptionError("at least 2 inlier views are needed", &min_inlier_views, "RobustTriangulationOptions::min_inlier_views");
 }
 
 double reprojection_error_px(const PosedCamera& view, const Eigen::Vector3d& point,

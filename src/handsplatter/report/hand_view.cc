@@ -19,9 +19,9 @@ namespace {
 using nlohmann::json;
 
 // MediaPipe's landmark of a row's joint, or nullopt for names it does not know.
-std::optional<int> landmark_of_row(const json& row) {
-  const auto finger = finger_from_name(row.value("finger", ""));
-  const auto joint = joint_from_name(row.value("joint", ""));
+std::optional<int> landmark_of_row(const ResultAngle& row) {
+  const auto finger = finger_from_name(row.finger);
+  const auto joint = joint_from_name(row.joint);
   if (!finger || !joint) return std::nullopt;
   return landmark_of({*finger, *joint});
 }
@@ -208,20 +208,13 @@ constexpr const char* kViewer = R"JS(
 
 }  // namespace
 
-std::string hand_view_section(const json& result, const ReportCloud& cloud) {
-  if (!result.is_object() || !result.contains("points") || !result.contains("default_method")) {
-    return "";
-  }
-  const std::string method = result["default_method"].get<std::string>();
-  const std::string triangulation = method.substr(0, method.rfind('+'));
-  if (!result["points"].contains(triangulation)) return "";
+std::string hand_view_section(const MeasureResult& result, const ReportCloud& cloud) {
+  const std::vector<ResultPoint>* points_of_method = result.default_points();
+  if (!points_of_method) return "";
   std::vector<std::optional<Eigen::Vector3d>> positions;
-  for (const json& point : result["points"][triangulation]) {
-    if (point.contains("position") && point["position"].is_array() &&
-        point["position"].size() == 3) {
-      positions.push_back(Eigen::Vector3d(point["position"][0].get<double>(),
-                                          point["position"][1].get<double>(),
-                                          point["position"][2].get<double>()));
+  for (const ResultPoint& point : *points_of_method) {
+    if (point.position) {
+      positions.push_back(Eigen::Vector3d{(*point.position)[0], (*point.position)[1], (*point.position)[2]});
     } else {
       positions.push_back(std::nullopt);
     }
@@ -232,13 +225,12 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
   Eigen::Vector3d centre = Eigen::Vector3d::Zero();
   Eigen::Vector3d axis = Eigen::Vector3d::UnitX();
   double length = 0.0;
-  if (result.contains("hand_frame")) {
-    const json& frame = result["hand_frame"];
+  if (result.hand_frame) {
     for (int k = 0; k < 3; ++k) {
-      centre[k] = frame["centroid"][k].get<double>();
-      axis[k] = frame["axis"][k].get<double>();
+      centre[k] = result.hand_frame->centroid[k];
+      axis[k] = result.hand_frame->axis[k];
     }
-    length = frame["length"].get<double>();
+    length = result.hand_frame->length;
   } else if (positions.size() == 21 && positions[0] && positions[9]) {
     int n = 0;
     for (const auto& p : positions) {
@@ -265,19 +257,17 @@ std::string hand_view_section(const json& result, const ReportCloud& cloud) {
     joints.push_back(q);
   }
   json labels = json::array();
-  for (const json& row : result.value("angles", json::array())) {
+  for (const ResultAngle& row : result.angles) {
     const std::optional<int> landmark = landmark_of_row(row);
     if (!landmark) continue;
-    const bool measured = row.contains("angle_deg") && row["angle_deg"].is_number();
-    const std::string name = row["finger"].get<std::string>() + " " + row["joint"].get<std::string>();
+    const bool measured = row.angle_deg.has_value();
+    const std::string name = row.finger + " " + row.joint;
     char text[128];
-    if (measured && row.contains("ci95_low") && row["ci95_low"].is_number()) {
-      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0 (%.0f to %.0f)", name.c_str(),
-                    row["angle_deg"].get<double>(),
-                    row["ci95_low"].get<double>(), row["ci95_high"].get<double>());
+    if (measured && row.ci95_low && row.ci95_high) {
+      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0 (%.0f to %.0f)", name.c_str(), *row.angle_deg,
+                    *row.ci95_low, *row.ci95_high);
     } else if (measured) {
-      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0", name.c_str(),
-                    row["angle_deg"].get<double>());
+      std::snprintf(text, sizeof text, "%s %.0f\xC2\xB0", name.c_str(), *row.angle_deg);
     } else {
       std::snprintf(text, sizeof text, "%s excluded", name.c_str());
     }

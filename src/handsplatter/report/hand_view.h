@@ -22,6 +22,8 @@
 #include <string>
 #include <vector>
 
+#include "handsplatter/report/measure_result.h"
+
 namespace hs {
 
 // One Gaussian of the hand: linear scales, a w-first rotation, colour and opacity.
@@ -42,6 +44,6 @@ struct ReportCloud {
 inline constexpr std::size_t kMaxViewPoints = 6000;
 inline constexpr std::size_t kMaxViewSplats = 15000;
 
-std::string hand_view_section(const nlohmann::json& result, const ReportCloud& cloud);
+std::string hand_view_section(const MeasureResult& result, const ReportCloud& cloud);
 
 }  // namespace hs

@@ -11,20 +11,21 @@ namespace {
 
 using nlohmann::json;
 
-json small_result() {
-  json points = json::array();
+MeasureResult small_result() {
+  MeasureResult r;
+  std::vector<ResultPoint> points(21);
   for (int i = 0; i < 21; ++i) {
-    points.push_back({{"position", {0.01 * i, 0.02 * i, 3.0}}, {"qc", "ok"}});
+    points[i].position = std::array<double, 3>{0.01 * i, 0.02 * i, 3.0};
+    points[i].qc = "ok";
   }
-  points[20] = {{"qc", "not triangulated"}};
-  return {{"default_method", "robust+none+anatomical"},
-          {"hand_frame", {{"axis", {1.0, 0.0, 0.0}}, {"centroid", {0.1, 0.2, 3.0}}, {"length", 0.5}}},
-          {"points", {{"robust+none", points}}},
-          {"angles",
-           {{{"finger", "index"}, {"joint", "PIP"}, {"angle_deg", 31.6}},
-            {{"finger", "small"}, {"joint", "DIP"}, {"angle_deg", nullptr}, {"qc", "few views"}},
-            {{"finger", "thumb"}, {"joint", "IP"}, {"angle_deg", 10.0}, {"ci95_low", 4.0},
-             {"ci95_high", 16.0}}}}};
+  points[20] = {.qc = "not triangulated"};
+  r.default_method = "robust+none+anatomical";
+  r.hand_frame = ResultHandFrame{.centroid = {0.1, 0.2, 3.0}, .axis = {1.0, 0.0, 0.0}, .length = 0.5};
+  r.points = {{"robust+none", points}};
+  r.angles = {{.finger = "index", .joint = "PIP", .angle_deg = 31.6},
+              {.finger = "small", .joint = "DIP", .qc = "few views"},
+              {.finger = "thumb", .joint = "IP", .angle_deg = 10.0, .ci95_low = 4.0, .ci95_high = 16.0}};
+  return r;
 }
 
 json embedded_data(const std::string& html) {
@@ -104,12 +105,12 @@ TEST(HandView, WithoutACloudSaysHowToGetOneAndWithoutJointsIsLeftOut) {
   const std::string html = hand_view_section(small_result(), {});
   EXPECT_NE(html.find("measure with <code>--splats</code>"), std::string::npos);
   EXPECT_TRUE(embedded_data(html)["points"].empty());
-  json no_points = small_result();
-  no_points.erase("points");
+  MeasureResult no_points = small_result();
+  no_points.points.clear();
   EXPECT_EQ(hand_view_section(no_points, {}), "");
   // Without the cloud's frame, the joints give it: centred on their mean, twice the palm long.
-  json no_frame = small_result();
-  no_frame.erase("hand_frame");
+  MeasureResult no_frame = small_result();
+  no_frame.hand_frame.reset();
   const json data = embedded_data(hand_view_section(no_frame, {}));
   EXPECT_EQ(data["joints"].size(), 21u);
   EXPECT_NEAR(data["length"].get<double>(), 2.0 * std::sqrt(0.09 * 0.09 + 0.18 * 0.18), 1e-12);
@@ -118,8 +119,8 @@ TEST(HandView, WithoutACloudSaysHowToGetOneAndWithoutJointsIsLeftOut) {
 
 // Labels are made from the joint names the view knows, never copied from the input's text.
 TEST(HandView, AJointOfAnUnknownNameGetsNoLabel) {
-  json result = small_result();
-  result["angles"][0]["finger"] = "</script><b>x";
+  MeasureResult result = small_result();
+  result.angles[0].finger = "</script><b>x";
   const std::string html = hand_view_section(result, {});
   EXPECT_EQ(embedded_data(html)["labels"].size(), 2u);
   EXPECT_EQ(html.find("<b>x"), std::string::npos);

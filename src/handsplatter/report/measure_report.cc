@@ -57,37 +57,33 @@ std::string definition_sentence(const std::string& method) {
   return "";
 }
 
-void angles_section(std::ostringstream& out, const json& result) {
+void angles_section(std::ostringstream& out, const MeasureResult& result) {
   out << "<h2>Joint angles</h2>\n";
-  const std::string method = text_of(result, "default_method");
+  const std::string& method = result.default_method;
   if (!method.empty()) {
     out << "<p>Method <code>" << html_escape(method) << "</code>. " << definition_sentence(method)
         << " The other methods this run could compute are in <code>angles_all.csv</code> (those that read the splat cloud only when it was made).</p>\n";
   }
-  if (!result.contains("angles") || !result["angles"].is_array()) return;
-  int measured = 0, total = 0;
-  auto is_number = [](const json& row, const char* key) { return row.contains(key) && row[key].is_number(); };
+  int measured = 0;
   bool intervals = false;
-  for (const json& row : result["angles"]) intervals = intervals || is_number(row, "ci95_low");
+  for (const ResultAngle& row : result.angles) intervals = intervals || row.ci95_low.has_value();
   std::ostringstream rows;
-  for (const json& row : result["angles"]) {
-    ++total;
-    const bool has_angle = is_number(row, "angle_deg");
-    if (has_angle) ++measured;
-    rows << "<tr" << (has_angle ? "" : " class=\"excluded\"") << "><td>"
-         << html_escape(text_of(row, "finger")) << "</td><td>" << html_escape(text_of(row, "joint"))
+  for (const ResultAngle& row : result.angles) {
+    if (row.angle_deg) ++measured;
+    rows << "<tr" << (row.angle_deg ? "" : " class=\"excluded\"") << "><td>"
+         << html_escape(row.finger) << "</td><td>" << html_escape(row.joint)
          << "</td><td class=\"num\">"
-         << (has_angle ? fixed(row["angle_deg"].get<double>(), 1) + "&deg;" : "not measured");
+         << (row.angle_deg ? fixed(*row.angle_deg, 1) + "&deg;" : "not measured");
     if (intervals) {
       rows << "</td><td class=\"num\">"
-           << (is_number(row, "ci95_low") && is_number(row, "ci95_high")
-                   ? fixed(row["ci95_low"].get<double>(), 1) + " to " +
-                         fixed(row["ci95_high"].get<double>(), 1) + "&deg;"
+           << (row.ci95_low && row.ci95_high
+                   ? fixed(*row.ci95_low, 1) + " to " + fixed(*row.ci95_high, 1) + "&deg;"
                    : "");
     }
-    rows << "</td><td class=\"num\">" << html_escape(text_of(row, "views")) << "</td><td>"
-         << html_escape(text_of(row, "qc")) << "</td></tr>\n";
+    rows << "</td><td class=\"num\">" << row.views << "</td><td>" << html_escape(row.qc)
+         << "</td></tr>\n";
   }
+  const int total = static_cast<int>(result.angles.size());
   out << "<p><b>" << measured << " of " << total << " joints measured.</b>"
       << (measured < total ? " A joint that failed quality control has no angle and the reason "
                              "instead: no number is better than a wrong one."
@@ -103,16 +99,10 @@ void angles_section(std::ostringstream& out, const json& result) {
 
 // Which frames of the video were measured, on its timeline: a tick per frame taken, red where
 // the hand was out of view.
-void video_section(std::ostringstream& out, const json& result) {
-  if (!result.is_object() || !result.contains("video")) return;
-  TakenFrames v;
-  try {
-    v = result["video"].get<TakenFrames>();
-  } catch (const json::exception&) {
-    out << "<h2>The video</h2>\n<p>The record of the frames taken cannot be read.</p>\n";
-    return;
-  }
-  out << "<h2>The video</h2>\n<p>" << html_escape(text_of(result, "photos")) << ": "
+void video_section(std::ostringstream& out, const MeasureResult& result) {
+  if (!result.video) return;
+  const TakenFrames& v = *result.video;
+  out << "<h2>The video</h2>\n<p>" << html_escape(result.photos) << ": "
       << fixed(v.duration_s, 1) << " s, " << v.total_frames << " frames at " << fixed(v.fps, 1)
       << " frames a second" << (v.rotation_deg ? ", turned " + std::to_string(v.rotation_deg) + "&deg; by its tag" : "")
       << "; " << v.frames.size() << " frames taken, spread over the sweep, each the sharpest of "
@@ -150,14 +140,15 @@ void video_section(std::ostringstream& out, const json& result) {
   out << "</table>\n</details>\n";
 }
 
-void views_section(std::ostringstream& out, const json& result) {
-  out << "<h2>" << (result.contains("video") ? "Frames and views" : "Photos and views") << "</h2>\n<ul>\n";
-  const json stages = result.value("stages", json::object());
+void views_section(std::ostringstream& out, const MeasureResult& result) {
+  const bool video = result.video.has_value();
+  out << "<h2>" << (video ? "Frames and views" : "Photos and views") << "</h2>\n<ul>\n";
+  const json& stages = result.stages;
   if (stages.contains("poses")) {
     const json& p = stages["poses"];
     out << "<li>Camera poses (" << html_escape(text_of(p, "source")) << "): "
         << html_escape(text_of(p, "registered")) << " of " << html_escape(text_of(p, "total"))
-        << (result.contains("video") ? " frames" : " photos") << " registered.</li>\n";
+        << (video ? " frames" : " photos") << " registered.</li>\n";
   }
   if (stages.contains("landmarks")) {
     const json& l = stages["landmarks"];
@@ -183,10 +174,9 @@ void views_section(std::ostringstream& out, const json& result) {
     }
   }
   out << "</ul>\n";
-  const json skipped = result.value("skipped_photos", json::array());
-  if (skipped.is_array() && !skipped.empty()) {
+  if (!result.skipped_photos.empty()) {
     out << "<p>Files skipped in the photo folder:</p>\n<ul>\n";
-    for (const json& s : skipped) out << "<li>" << html_escape(s.is_string() ? s.get<std::string>() : s.dump()) << "</li>\n";
+    for (const std::string& s : result.skipped_photos) out << "<li>" << html_escape(s) << "</li>\n";
     out << "</ul>\n";
   }
 }
@@ -204,55 +194,50 @@ void figures_section(std::ostringstream& out, const std::vector<ReportFigure>& f
   }
 }
 
-void run_section(std::ostringstream& out, const json& result) {
+void run_section(std::ostringstream& out, const MeasureResult& result) {
   out << "<h2>How this was measured</h2>\n";
-  if (result.contains("photos")) {
-    out << "<p>" << (result.contains("video") ? "Video" : "Photos") << ": <code>"
-        << html_escape(text_of(result, "photos")) << "</code>.</p>\n";
+  if (!result.photos.empty()) {
+    out << "<p>" << (result.video ? "Video" : "Photos") << ": <code>" << html_escape(result.photos)
+        << "</code>.</p>\n";
   }
-  const json timings = result.value("timings_s", json::object());
-  const json reused = result.value("stages_reused", json::object());
-  if (timings.is_object() && !timings.empty()) {
+  if (!result.timings_s.empty()) {
     double total = 0;
     out << "<table>\n<tr><th>stage</th><th>seconds</th><th></th></tr>\n";
     std::vector<std::string> order = {"images", "poses", "landmarks", "masks",
                                       "splats", "cloud", "joints_and_angles"};
-    for (const auto& [stage, seconds] : timings.items()) {
+    for (const auto& [stage, seconds] : result.timings_s) {
       if (std::find(order.begin(), order.end(), stage) == order.end()) order.push_back(stage);
     }
     for (const std::string& stage : order) {
-      if (!timings.contains(stage) || !timings[stage].is_number()) continue;
-      const json& seconds = timings[stage];
-      total += seconds.get<double>();
-      const bool was_reused = reused.is_object() && reused.value(stage, false);
+      const auto seconds = result.timings_s.find(stage);
+      if (seconds == result.timings_s.end()) continue;
+      total += seconds->second;
+      const auto reused = result.stages_reused.find(stage);
+      const bool was_reused = reused != result.stages_reused.end() && reused->second;
       out << "<tr><td>" << html_escape(stage) << "</td><td class=\"num\">"
-          << fixed(seconds.get<double>(), 1) << "</td><td>"
+          << fixed(seconds->second, 1) << "</td><td>"
           << (was_reused ? "reused from an earlier run" : "") << "</td></tr>\n";
     }
     out << "<tr><td><b>total</b></td><td class=\"num\"><b>" << fixed(total, 1)
         << "</b></td><td></td></tr>\n</table>\n";
   }
-  if (result.contains("options")) {
-    out << "<details><summary>Every parameter</summary><pre>"
-        << html_escape(result["options"].dump(2)) << "</pre></details>\n";
-  }
+  out << "<details><summary>Every parameter</summary><pre>"
+      << html_escape(result.options.dump(2)) << "</pre></details>\n";
 }
 
 }  // namespace
 
-std::string measure_report_html(const json& result, const std::vector<ReportFigure>& figures,
+std::string measure_report_html(const MeasureResult& result, const std::vector<ReportFigure>& figures,
                                 const ReportCloud& cloud) {
-  const std::string subject = text_of(result, "subject");
-  const std::string hand = text_of(result, "hand");
+  const std::string& subject = result.subject;
   std::ostringstream out;
   out << "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>"
       << "HandSplatter: " << html_escape(subject) << "</title>\n<style>" << kStyle
       << "</style>\n</head>\n<body>\n<h1>HandSplatter measurement: " << html_escape(subject)
       << "</h1>\n";
-  if (!hand.empty()) {
-    out << "<p>" << html_escape(hand) << " hand"
-        << (text_of(result, "hand_source") == "mediapipe" ? " (as MediaPipe saw it)" : "")
-        << ".</p>\n";
+  if (!result.hand.empty()) {
+    out << "<p>" << html_escape(result.hand) << " hand"
+        << (result.hand_source == "mediapipe" ? " (as MediaPipe saw it)" : "") << ".</p>\n";
   }
   angles_section(out, result);
   out << hand_view_section(result, cloud);

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "handsplatter/report/hand_view.h"
+#include "handsplatter/report/measure_result.h"
 
 namespace hs {
 
@@ -18,9 +19,9 @@ struct ReportFigure {
   cv::Mat image_rgb;  // CV_8UC3
 };
 
-// `result` is result.json's content (pipeline/measure.h); a field it lacks is left out of the
-// page rather than guessed. `cloud`: the hand cloud for the 3-D view (hand_view.h), may be empty.
-std::string measure_report_html(const nlohmann::json& result,
+// `result`: what measure wrote to result.json; a stage summary it lacks is left out of the page
+// rather than guessed. `cloud`: the hand cloud for the 3-D view (hand_view.h), may be empty.
+std::string measure_report_html(const MeasureResult& result,
                                 const std::vector<ReportFigure>& figures,
                                 const ReportCloud& cloud = {});
 

@@ -9,21 +9,20 @@ namespace {
 
 using nlohmann::json;
 
-json example_result() {
-  return {
-      {"subject", "<script>alert(1)</script>"},
-      {"hand", "left"},
-      {"hand_source", "option"},
-      {"default_method", "robust+none+anatomical"},
-      {"angles",
-       {{{"finger", "index"}, {"joint", "PIP"}, {"angle_deg", 23.456}, {"views", 16}, {"qc", "ok"}},
-        {{"finger", "small"}, {"joint", "DIP"}, {"angle_deg", nullptr}, {"views", 3},
-         {"qc", "seen in 3 of 24 views"}}}},
-      {"stages", {{"poses", {{"source", "colmap"}, {"registered", 22}, {"total", 24}}}}},
-      {"skipped_photos", {"notes.txt: not an image file"}},
-      {"timings_s", {{"poses", 61.2}, {"splats", 40.0}, {"cloud", 2.0}}},
-      {"stages_reused", {{"poses", true}, {"splats", false}}},
-      {"options", {{"max_size", 1280}}}};
+MeasureResult example_result() {
+  MeasureResult r;
+  r.subject = "<script>alert(1)</script>";
+  r.hand = "left";
+  r.hand_source = "option";
+  r.default_method = "robust+none+anatomical";
+  r.angles = {{.finger = "index", .joint = "PIP", .angle_deg = 23.456, .views = 16, .qc = "ok"},
+              {.finger = "small", .joint = "DIP", .views = 3, .qc = "seen in 3 of 24 views"}};
+  r.stages = {{"poses", {{"source", "colmap"}, {"registered", 22}, {"total", 24}}}};
+  r.skipped_photos = {"notes.txt: not an image file"};
+  r.timings_s = {{"poses", 61.2}, {"splats", 40.0}, {"cloud", 2.0}};
+  r.stages_reused = {{"poses", true}, {"splats", false}};
+  r.options = {{"max_size", 1280}};
+  return r;
 }
 
 TEST(MeasureReport, ListsAnglesAndGivesTheReasonForAnExcludedJoint) {
@@ -41,11 +40,10 @@ TEST(MeasureReport, ListsAnglesAndGivesTheReasonForAnExcludedJoint) {
 }
 
 TEST(MeasureReport, ShowsTheIntervalsOnlyWhenTheMethodGivesThem) {
-  json result = example_result();
+  MeasureResult result = example_result();
   EXPECT_EQ(measure_report_html(result, {}).find("95% interval"), std::string::npos);
-  result["angles"][0]["ci95_low"] = 20.04;
-  result["angles"][0]["ci95_high"] = 26.96;
-  result["angles"][1]["ci95_low"] = nullptr;
+  result.angles[0].ci95_low = 20.04;
+  result.angles[0].ci95_high = 26.96;
   const std::string html = measure_report_html(result, {});
   EXPECT_NE(html.find("<th>95% interval</th>"), std::string::npos);
   EXPECT_NE(html.find("20.0 to 27.0&deg;"), std::string::npos);
@@ -65,17 +63,16 @@ TEST(MeasureReport, EmbedsFigures) {
   EXPECT_NE(html.find("palmar"), std::string::npos);
 }
 
-TEST(MeasureReport, SurvivesAResultWithFieldsMissingOrOfTheWrongType) {
-  EXPECT_NE(measure_report_html(json::object(), {}).find("</html>"), std::string::npos);
-  json odd = {{"angles", {{{"finger", 3}, {"angle_deg", "x"}}}}, {"stages", 5}, {"timings_s", 2},
-              {"video", {{"frames", 7}}}};
-  EXPECT_NO_THROW(measure_report_html(odd, {}));
-  EXPECT_NE(measure_report_html(odd, {}).find("cannot be read"), std::string::npos);
+TEST(MeasureReport, AnEmptyResultGivesAPageWithoutGuesses) {
+  const std::string html = measure_report_html(MeasureResult{}, {});
+  EXPECT_NE(html.find("</html>"), std::string::npos);
+  EXPECT_NE(html.find("0 of 0 joints measured"), std::string::npos);
+  EXPECT_EQ(html.find("registered"), std::string::npos) << "no poses summary, no poses line";
 }
 
 TEST(MeasureReport, AVideoShowsTheFramesTakenOnItsTimeline) {
-  json result = example_result();
-  result["photos"] = "/clinic/<hand>.mp4";
+  MeasureResult result = example_result();
+  result.photos = "/clinic/<hand>.mp4";
   TakenFrames v;
   v.total_frames = 300;
   v.fps = 30;
@@ -83,7 +80,7 @@ TEST(MeasureReport, AVideoShowsTheFramesTakenOnItsTimeline) {
   v.rotation_deg = 90;
   v.hand_absent = {{4.0, 5.0}};
   v.frames = {{12, 0.4, 0.21, "frame_00012.png"}, {250, 8.33, 0.3, "frame_00250.png"}};
-  result["video"] = v;
+  result.video = v;
   const std::string html = measure_report_html(result, {});
   EXPECT_NE(html.find("300 frames at 30.0 frames a second, turned 90&deg; by its tag; 2 frames taken"),
             std::string::npos);

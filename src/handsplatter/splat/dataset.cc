@@ -23,7 +23,7 @@ std::filesystem::path find_mask(const std::filesystem::path& folder, const std::
 }  // namespace
 
 Dataset load_dataset(const DatasetPaths& paths, int max_size) {
-  if (max_size < 16) throw UsageError("--max-size must be at least 16 pixels", std::to_string(max_size));
+  if (max_size < 16) throw UsageError("the training image size must be at least 16 pixels", std::to_string(max_size));
   const ColmapModel model = read_colmap_model(paths.colmap);
   Dataset data;
   std::vector<const ColmapImage*> images;

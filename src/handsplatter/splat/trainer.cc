@@ -70,8 +70,8 @@ double flatten(const SplatCloud& splats, double weight, SplatCloud& grads) {
 }  // namespace
 
 void TrainOptions::validate() const {
-  if (iterations < 1) throw UsageError("--iterations must be at least 1", std::to_string(iterations));
-  if (sh_degree < 0 || sh_degree > kMaxShDegree) throw UsageError("--sh-degree must be 0..3", std::to_string(sh_degree));
+  if (iterations < 1) throw OptionError("training needs at least 1 iteration", &iterations, "TrainOptions::iterations");
+  if (sh_degree < 0 || sh_degree > kMaxShDegree) throw OptionError("the spherical-harmonics degree must be 0..3", &sh_degree, "TrainOptions::sh_degree");
   if (holdout_every < 0 || holdout_every == 1) throw UsageError("the hold-out interval must be 0 (none) or >= 2", std::to_string(holdout_every));
   if (downscales < 0 || downscales > 4) throw UsageError("coarse-to-fine downscales must be 0..4", std::to_string(downscales));
   if (!(opacity_reset_share >= 0 && opacity_reset_share <= 1)) throw UsageError("the opacity reset share must be in [0, 1]", std::to_string(opacity_reset_share));

@@ -63,7 +63,7 @@ std::vector<Grouping> parse_groupings(const std::string& list) {
     } else if (item == "finger-joint") {
       g = Grouping::kFingerJoint;
     } else {
-      throw UsageError("unknown grouping '" + item + "' (use finger, joint, finger-joint)", "--by");
+      throw OptionError("unknown grouping '" + item + "' (use finger, joint, finger-joint)", &list, "grouping");
     }
     if (std::find(out.begin(), out.end(), g) == out.end()) out.push_back(g);
   }
@@ -73,7 +73,7 @@ std::vector<Grouping> parse_groupings(const std::string& list) {
 void AgreementOptions::check() const {
   loa.check();
   for (Grouping g : groupings) {
-    if (g == Grouping::kAll) throw UsageError("'all' is always reported", "--by");
+    if (g == Grouping::kAll) throw OptionError("'all' is always reported", &groupings, "AgreementOptions::groupings");
   }
 }
 

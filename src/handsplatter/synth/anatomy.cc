@@ -107,7 +107,7 @@ HandAnatomy resolve_anatomy(std::string_view spec, std::uint64_t seed) {
   if (path.extension() == ".json") return parse_anatomy_json(read_file(path), path.string());
   throw UsageError("unknown anatomy '" + std::string(spec) +
                        "' (expected default, random, child or a .json file)",
-                   "--anatomy");
+                   "anatomy");
 }
 
 HandAnatomy parse_anatomy_json(const std::string& text, const std::string& where) {

@@ -179,35 +179,34 @@ int rig_joint_of_landmark(int landmark) {
 }
 
 void CaptureOptions::validate() const {
-  if (views < 1 || views > 200) throw UsageError("--views must be 1..200", "--views");
+  if (views < 1 || views > 200) throw OptionError("the view count must be 1..200", &views, "CaptureOptions::views");
   if (!video.empty()) {
     sweep.check();
     const fs::path file(video);
     const std::string ext = file.extension().string();
     if (file.has_parent_path() || (ext != ".mp4" && ext != ".mov" && ext != ".mkv")) {
-      throw UsageError("the video is a file name ending .mp4, .mov or .mkv (it is written in the "
-                       "output folder), not '" + video + "'",
-                       "--video");
+      throw OptionError("the video is a file name ending .mp4, .mov or .mkv (it is written in the "
+                       "output folder), not '" + video + "'", &video, "CaptureOptions::video");
     }
   }
   if (width < 16 || height < 16 || width > 8192 || height > 8192) {
-    throw UsageError("--size must be between 16x16 and 8192x8192", "--size");
+    throw OptionError("the image size must be between 16x16 and 8192x8192", &width, "CaptureOptions::width");
   }
-  if (skin_tone < 1 || skin_tone > 6) throw UsageError("--skin-tone must be 1..6", "--skin-tone");
+  if (skin_tone < 1 || skin_tone > 6) throw OptionError("the skin tone must be 1..6 (Fitzpatrick)", &skin_tone, "CaptureOptions::skin_tone");
   if (!(subject_scale >= 0.5 && subject_scale <= 2.0)) {
-    throw UsageError("--subject-scale must be within 0.5..2", "--subject-scale");
+    throw OptionError("the hand's scale must be within 0.5..2", &subject_scale, "CaptureOptions::subject_scale");
   }
   if (!(pose_spread_deg >= 0 && pose_spread_deg <= 20)) {
-    throw UsageError("--pose-spread must be 0..20 degrees", "--pose-spread");
+    throw OptionError("the pose spread must be 0..20 degrees", &pose_spread_deg, "CaptureOptions::pose_spread_deg");
   }
   parse_realism(realism);
   if (samples_per_axis < 1 || samples_per_axis > 16) {
-    throw UsageError("--samples must be 1..16", "--samples");
+    throw OptionError("the samples per pixel axis must be 1..16", &samples_per_axis, "CaptureOptions::samples_per_axis");
   }
-  if (!(noise_sigma >= 0 && noise_sigma <= 50)) throw UsageError("--noise must be 0..50", "--noise");
-  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 10)) throw UsageError("--blur must be 0..10", "--blur");
+  if (!(noise_sigma >= 0 && noise_sigma <= 50)) throw OptionError("the sensor noise must be 0..50", &noise_sigma, "CaptureOptions::noise_sigma");
+  if (!(blur_sigma_px >= 0 && blur_sigma_px <= 10)) throw OptionError("the blur must be 0..10 px", &blur_sigma_px, "CaptureOptions::blur_sigma_px");
   if (subdivision_levels < 0 || subdivision_levels > 3) {
-    throw UsageError("subdivision levels must be 0..3", "--subdivision");
+    throw OptionError("subdivision levels must be 0..3", &subdivision_levels, "CaptureOptions::subdivision_levels");
   }
 }
 
@@ -228,13 +227,13 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
   SubjectShape shape;
   shape.scale = o.subject_scale;
   shape.anatomy = resolve_anatomy(o.anatomy, mix_hash(o.seed + 105));
-  check_anatomy(shape.anatomy, "--anatomy " + o.anatomy);
+  check_anatomy(shape.anatomy, "anatomy " + o.anatomy);
   const HandAsset asset = load_hand_asset(
       asset_path(o.hand == Handedness::kLeft ? "left.glb" : "right.glb"), o.hand);
   const HandRig rig(asset, shape);
   Finger isolated = Finger::kIndex;
   const JointAngles requested = resolve_pose(o, rig, isolated);
-  check_pose(requested, "--pose " + o.pose);
+  check_pose(requested, "pose " + o.pose);
 
   const bool video = !o.video.empty();
   ArcOptions arc;
@@ -486,14 +485,13 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
 }
 
 void write_cohort(const CohortOptions& c, const CaptureOptions& base, const fs::path& dir) {
-  if (c.n < 1 || c.n > 99) throw UsageError("--n must be 1..99", "--n");
-  if (c.captures < 1 || c.captures > 5) throw UsageError("--captures must be 1..5", "--captures");
+  if (c.n < 1 || c.n > 99) throw OptionError("the cohort's size must be 1..99 subjects", &c.n, "CohortOptions::n");
+  if (c.captures < 1 || c.captures > 5) throw OptionError("the captures per subject must be 1..5", &c.captures, "CohortOptions::captures");
   if (c.mix != "clinical" && c.mix != "rest" && c.mix != "random") {
-    throw UsageError("--mix must be clinical, rest or random, not '" + c.mix + "'", "--mix");
+    throw OptionError("the pose mix must be clinical, rest or random, not '" + c.mix + "'", &c.mix, "CohortOptions::mix");
   }
   if (c.anatomy != "default" && c.anatomy != "random" && c.anatomy != "child") {
-    throw UsageError("--anatomy of a cohort must be default, random or child, not '" + c.anatomy + "'",
-                     "--anatomy");
+    throw OptionError("a cohort's anatomy must be default, random or child, not '" + c.anatomy + "'", &c.anatomy, "CohortOptions::anatomy");
   }
   base.validate();
   StagedFolder staged(dir);

@@ -101,7 +101,7 @@ JointAngles named_pose(std::string_view name, const JointAngles& bind, Finger is
     throw UsageError("unknown pose '" + std::string(name) +
                          "' (expected extended, rest, fist, hook, tabletop, claw, isolated, "
                          "opposition, hyperextended, random or a .json file)",
-                     "--pose");
+                     "pose");
   }
   return a;
 }

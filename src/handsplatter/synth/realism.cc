@@ -49,10 +49,10 @@ Realism parse_realism(std::string_view spec) {
       throw UsageError("unknown realism '" + item +
                            "' (expected studio, clinic, or a comma-separated list of handheld, "
                            "phone, tremor, setting)",
-                       "--realism");
+                       "realism");
     }
   }
-  if (!any) throw UsageError("--realism needs a value", "--realism");
+  if (!any) throw UsageError("the realism needs a value (studio, clinic or a list)", "realism");
   return r;
 }
 

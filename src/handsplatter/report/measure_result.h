@@ -1,0 +1,95 @@
+// result.json, typed. Written once, by `measure` (pipeline/measure.h run_measure); read by
+// report.html, the CLI's angle table and the commands that re-score a finished workspace, all
+// through read_measure_result: a file of another format version, or one with a missing or
+// mistyped field (an older HandSplatter's, a hand-edited one), is refused with the file and the
+// field named, never half-read.
+#pragma once
+
+#include <array>
+#include <filesystem>
+#include <map>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "handsplatter/core/describe.h"
+#include "handsplatter/video/frames.h"
+
+namespace hs {
+
+// Bumped whenever a field changes meaning, is added or removed.
+inline constexpr int kMeasureResultFormat = 1;
+
+// One joint's row of angles.csv (the default method).
+struct ResultAngle {
+  std::string finger, joint;            // goniometry's names
+  std::optional<double> angle_deg;      // empty when quality control excluded it
+  std::optional<double> ci95_low, ci95_high;  // the hand fit's 95% interval, when it gives one
+  std::string method;
+  int views = 0;                        // fewest views behind any point the angle uses
+  std::string qc;                       // "ok" or why excluded
+};
+HS_DESCRIBE(ResultAngle, finger, joint, angle_deg, ci95_low, ci95_high, method, views, qc)
+
+// One of the 21 hand points of one method.
+struct ResultPoint {
+  bool excluded = true;
+  std::string qc;
+  std::vector<int> views_used;  // the views (indices into MeasureResult::views) behind the point
+  std::optional<double> reprojection_px;  // empty when not triangulated
+  double mask_agreement = 0;
+  int hill_climb_steps = 0;
+  std::optional<std::array<double, 3>> position;      // after refinement; empty when not triangulated
+  std::optional<std::array<double, 3>> triangulated;  // before it
+};
+HS_DESCRIBE(ResultPoint, excluded, qc, views_used, reprojection_px, mask_agreement, hill_climb_steps,
+            position, triangulated)
+
+struct ResultView {
+  std::string name;
+  std::string landmarks;  // pipeline/view_landmarks.h landmark_source_name
+  bool mask = false;
+};
+HS_DESCRIBE(ResultView, name, landmarks, mask)
+
+// The hand cloud's frame: centroid, long axis, length (world units).
+struct ResultHandFrame {
+  std::array<double, 3> centroid{}, axis{};
+  double length = 0;
+};
+HS_DESCRIBE(ResultHandFrame, centroid, axis, length)
+
+struct MeasureResult {
+  int format = kMeasureResultFormat;
+  std::string subject;
+  std::string hand;         // "left" or "right"
+  std::string hand_source;  // "option" or "mediapipe"
+  std::string default_method;
+  std::vector<ResultAngle> angles;
+  std::map<std::string, std::vector<ResultPoint>> points;  // "triangulation+refinement" -> 21
+  std::vector<ResultView> views;                            // the registered views
+  std::string results_key;
+  std::optional<ResultHandFrame> hand_frame;  // when the hand cloud was made
+  std::string photos;                         // the photo folder or the video, absolute
+  std::vector<std::string> skipped_photos;    // "<file>: <why>"
+  std::optional<TakenFrames> video;           // when the input was a video
+  // Each stage's own summary as its folder records it (e.g. poses: source, registered, total);
+  // their fields differ by stage and by where the data came from.
+  nlohmann::json stages = nlohmann::json::object();
+  std::map<std::string, double> timings_s;
+  std::map<std::string, bool> stages_reused;
+  nlohmann::json options = nlohmann::json::object();  // MeasureOptions as the run used them
+
+  // The points of the default method (its "triangulation+refinement"), or null.
+  const std::vector<ResultPoint>* default_points() const;
+};
+HS_DESCRIBE(MeasureResult, format, subject, hand, hand_source, default_method, angles, points, views,
+            results_key, hand_frame, photos, skipped_photos, video, stages, timings_s, stages_reused,
+            options)
+
+std::string measure_result_text(const MeasureResult& result);  // result.json's content
+MeasureResult parse_measure_result(const std::string& text, const std::string& where);
+MeasureResult read_measure_result(const std::filesystem::path& file);
+
+}  // namespace hs
