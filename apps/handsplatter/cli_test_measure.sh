@@ -45,5 +45,28 @@ check "measure: a workspace another run holds is refused" 1 "$bin" measure "$mea
 grep -q "another run is using this output folder.*: $measure_tmp/busy$" /tmp/hs_cli_err.$$ \
   || { echo "FAIL: measure: lock message"; cat /tmp/hs_cli_err.$$; fail=1; }
 kill "$locker"; wait "$locker" 2>/dev/null
+# Writing fails (a file-size limit stands in for a full disk; ENOSPC takes the same path): the
+# error names the file, no stage looks finished, the photos are untouched.
+mkdir -p "$measure_tmp/photos"
+cp "$(dirname "$0")"/../../src/handsplatter/hands/testdata/hand_mirrored_640x427.jpg "$measure_tmp/photos/a.jpg"
+cp "$(dirname "$0")"/../../src/handsplatter/hands/testdata/thumbs_up_rot-35_772x719.jpg "$measure_tmp/photos/b.jpg"
+sums_before=$(cd "$measure_tmp/photos" && sha256sum ./*)
+check "measure: the disk fills up" 1 bash -c 'ulimit -f 100; exec "$0" measure "$1" --out "$2"' "$bin" "$measure_tmp/photos" "$measure_tmp/full"
+grep -q "^handsplatter: cannot write image (File too large): $measure_tmp/full/.images.partial/" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: measure: a failed write's message"; cat /tmp/hs_cli_err.$$; fail=1; }
+[[ ! -e $measure_tmp/full/images/.stage.json && ! -e $measure_tmp/full/result.json ]] \
+  || { echo "FAIL: measure: a failed write left a stage that looks finished"; fail=1; }
+[[ $(cd "$measure_tmp/photos" && sha256sum ./*) == "$sums_before" ]] || { echo "FAIL: measure: the photos changed"; fail=1; }
+# A folder the user may not write to (as root, run as nobody: root may write anywhere).
+mkdir -p "$measure_tmp/readonly"
+chmod 555 "$measure_tmp/readonly"
+chmod 755 "$measure_tmp"
+chmod -R a+rX "$measure_tmp/photos"
+as_user=()
+[[ $(id -u) == 0 ]] && as_user=(setpriv --reuid=65534 --regid=65534 --clear-groups)
+check "measure: a read-only output folder" 1 "${as_user[@]}" "$bin" measure "$measure_tmp/photos" --out "$measure_tmp/readonly/ws"
+grep -q "^handsplatter: cannot create the output folder (Permission denied): $measure_tmp/readonly/ws$" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: measure: read-only folder message"; cat /tmp/hs_cli_err.$$; fail=1; }
+chmod 755 "$measure_tmp/readonly"
 check "demo: --help" 0 "$bin" demo --help
 rm -rf "$measure_tmp"

@@ -1,6 +1,7 @@
 // handsplatter: finger joint angles from photos of a hand (see README.md).
 #include <CLI/CLI.hpp>
 
+#include <csignal>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -23,6 +24,9 @@ void print_error(const std::string& what, const std::string& where) {
 }  // namespace
 
 int main(int argc, char** argv) {
+  // Past a file-size limit (ulimit -f, a cluster job's) a write then fails with EFBIG and the
+  // tool says which file, as for a full disk, instead of dying of SIGXFSZ without a word.
+  std::signal(SIGXFSZ, SIG_IGN);
   CLI::App app{
       "HandSplatter measures finger joint angles (digital goniometry) from 15-30 photos of a "
       "hand taken along a 180 degree arc.",

@@ -49,11 +49,16 @@ void write_via_temp_path(const std::filesystem::path& path,
 void write_file_atomic(const std::filesystem::path& path,
                        const std::function<void(std::ostream&)>& writer) {
   write_via_temp_path(path, [&](const std::filesystem::path& tmp) {
+    errno = 0;
     std::ofstream out(tmp, std::ios::binary | std::ios::trunc);
-    if (!out) throw Error("cannot create file", tmp.string());
+    if (!out) throw Error("cannot create file (" + std::string(std::strerror(errno)) + ")", path.string());
     writer(out);
-    out.flush();
-    if (!out) throw Error("write failed (disk full?)", tmp.string());
+    out.close();
+    if (!out) {
+      throw Error(errno ? "cannot write file (" + std::string(std::strerror(errno)) + ")"
+                        : std::string("cannot write file (is the disk full?)"),
+                  path.string());
+    }
   });
 }
 

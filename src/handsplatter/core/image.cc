@@ -7,6 +7,8 @@
 #include <algorithm>
 #include <array>
 #include <cctype>
+#include <cerrno>
+#include <cstring>
 #include <fstream>
 
 #include "handsplatter/core/error.h"
@@ -112,12 +114,18 @@ void write_image(const std::filesystem::path& path, const cv::Mat& image) {
   }
   write_via_temp_path(path, [&](const std::filesystem::path& tmp) {
     bool ok = false;
+    errno = 0;
     try {
       ok = cv::imwrite(tmp.string(), out);
     } catch (const cv::Exception& e) {
       throw Error(std::string("cannot encode image (") + e.what() + ")", path.string());
     }
-    if (!ok) throw Error("cannot write image", path.string());
+    // The encoders report only failure; the file system's reason (a full disk) is in errno.
+    if (!ok) {
+      throw Error(errno ? "cannot write image (" + std::string(std::strerror(errno)) + ")"
+                        : std::string("cannot write image (is the disk full?)"),
+                  path.string());
+    }
   });
 }
 

@@ -67,6 +67,33 @@ std::string jpeg_with_orientation_6(const cv::Mat& bgr) {
   return out;
 }
 
+// A CMYK JPEG (print workflows, some scanners) made by ImageMagick from the reference PNG: read
+// as RGB, colours within JPEG's and the colour conversion's error.
+TEST_F(ImageTest, CmykJpegIsReadAsRgb) {
+  const std::filesystem::path data = std::filesystem::path(HS_TEST_SOURCE_DIR) / "src/handsplatter/core/testdata";
+  const cv::Mat cmyk = read_image_rgb(data / "cmyk_64x48.jpg");
+  const cv::Mat reference = read_image_rgb(data / "cmyk_64x48_reference.png");
+  ASSERT_EQ(cmyk.type(), CV_8UC3);
+  ASSERT_EQ(cmyk.size(), reference.size());
+  cv::Mat difference;
+  cv::absdiff(cmyk, reference, difference);
+  EXPECT_LT(cv::mean(difference.reshape(1))[0], 6.0);
+  // Not mistaken for an inverted (Adobe) CMYK: the red corner stays red.
+  EXPECT_GT(cmyk.at<cv::Vec3b>(0, 0)[0], 200);
+  EXPECT_LT(cmyk.at<cv::Vec3b>(0, 0)[2], 60);
+}
+
+// A very large photo (a 108-megapixel phone) is read whole; ingest then caps it.
+TEST_F(ImageTest, A12000By9000PhotoIsRead) {
+  cv::Mat big(9000, 12000, CV_8UC3, cv::Scalar(40, 80, 120));
+  big(cv::Rect(3000, 2000, 4000, 3000)).setTo(cv::Scalar(200, 10, 10));
+  write_image(dir_ / "big.jpg", big);
+  const cv::Mat back = read_image_rgb(dir_ / "big.jpg");
+  EXPECT_EQ(back.cols, 12000);
+  EXPECT_EQ(back.rows, 9000);
+  EXPECT_LT(cv::norm(back.at<cv::Vec3b>(4000, 5000), cv::Vec3b(200, 10, 10), cv::NORM_INF), 8.0);
+}
+
 TEST_F(ImageTest, ExifOrientationIsHonoured) {
   cv::Mat bgr(20, 40, CV_8UC3, cv::Scalar(0, 0, 0));
   bgr(cv::Rect(0, 0, 10, 20)).setTo(cv::Scalar(255, 255, 255));  // white band on the left

@@ -4,11 +4,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/image.h"
 #include "handsplatter/core/log.h"
+#include "handsplatter/pipeline/workspace.h"
 
 namespace hs {
 
@@ -41,6 +43,7 @@ IngestedPhotos ingest_photos(const std::filesystem::path& folder,
   IngestedPhotos result;
   int heif = 0;
   std::set<std::string> taken;
+  std::map<std::string, std::string> pixels;  // digest of the capped pixels -> the photo
   std::filesystem::path first_photo;
   for (const auto& file : candidate_photos(folder)) {
     if (file.filename().string().front() == '.') continue;  // .DS_Store and friends
@@ -82,6 +85,17 @@ IngestedPhotos ingest_photos(const std::filesystem::path& folder,
     }
     if (rgb.cols != result.width || rgb.rows != result.height) {
       cv::resize(rgb, rgb, cv::Size(result.width, result.height), 0, 0, cv::INTER_AREA);
+    }
+    // A photo copied twice would be two views from one place: COLMAP cannot place the pair
+    // (no baseline) and its landmarks would count twice.
+    if (!rgb.isContinuous()) rgb = rgb.clone();
+    const auto [same, fresh] =
+        pixels.emplace(bytes_digest(rgb.data, rgb.total() * rgb.elemSize()), file.filename().string());
+    if (!fresh) {
+      const std::string why = "the same photo as " + same->second;
+      result.skipped.push_back(file.string() + ": " + why);
+      log_warning("skipping " + file.string() + ": " + why);
+      continue;
     }
     write_image(out_folder / name, rgb);
     result.names.push_back(name);

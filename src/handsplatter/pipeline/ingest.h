@@ -2,7 +2,8 @@
 // included) must see them: EXIF orientation applied (COLMAP ignores it), the long side capped,
 // 8-bit RGB, PNG. The photo folder itself is only read.
 //
-// Files that are not images, or that cannot be decoded, are skipped with a warning naming them;
+// Files that are not images, that cannot be decoded, or whose pixels repeat an earlier photo's (a
+// copy) are skipped with a warning naming them;
 // an empty folder, photos of different sizes, or two photos that would get the same name are
 // errors.
 #pragma once

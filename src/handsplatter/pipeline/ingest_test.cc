@@ -20,8 +20,10 @@ class IngestTest : public ::testing::Test {
     std::filesystem::create_directories(root_ / "out");
   }
   void TearDown() override { std::filesystem::remove_all(root_); }
+  // Each photo its own colour (from its name), so no two are copies of each other.
   void photo(const std::string& name, int w, int h) {
-    write_image(root_ / "photos" / name, cv::Mat(h, w, CV_8UC3, cv::Scalar(10, 20, 30)));
+    const auto shade = static_cast<double>(std::hash<std::string>{}(name) % 200);
+    write_image(root_ / "photos" / name, cv::Mat(h, w, CV_8UC3, cv::Scalar(10 + shade, 20, 30)));
   }
   std::filesystem::path root_;
 };
@@ -42,6 +44,17 @@ TEST_F(IngestTest, CapsSizeSkipsJunkAndNeverWritesIntoThePhotos) {
   EXPECT_EQ(got.skipped.size(), 2u);
   EXPECT_EQ(read_image_rgb(root_ / "out" / "b.png").cols, 200);
   EXPECT_EQ(candidate_photos(root_ / "photos"), before);
+}
+
+TEST_F(IngestTest, ACopiedPhotoIsSkippedNamingTheOriginal) {
+  photo("a.png", 400, 300);
+  photo("c.png", 400, 300);
+  std::filesystem::copy_file(root_ / "photos" / "a.png", root_ / "photos" / "b.png");
+  const IngestedPhotos got = ingest_photos(root_ / "photos", root_ / "out", 400);
+  EXPECT_EQ(got.names, (std::vector<std::string>{"a.png", "c.png"}));
+  ASSERT_EQ(got.skipped.size(), 1u);
+  EXPECT_NE(got.skipped[0].find("b.png: the same photo as a.png"), std::string::npos) << got.skipped[0];
+  EXPECT_FALSE(std::filesystem::exists(root_ / "out" / "b.png"));
 }
 
 TEST_F(IngestTest, ClearErrors) {
@@ -79,7 +92,7 @@ TEST_F(IngestTest, TruncatedJpegAmongGoodPhotosIsSkippedAndPathsMayHaveSpacesAnd
     for (int c = 0; c < gradient.cols; ++c) gradient.at<cv::Vec3b>(r, c) = cv::Vec3b(r % 256, c % 256, 90);
   }
   write_image(photos / "a.jpg", gradient);
-  write_image(photos / "b.jpg", gradient);
+  write_image(photos / "b.jpg", 255 - gradient);
   std::string bytes;
   {
     std::ifstream in(photos / "b.jpg", std::ios::binary);

@@ -51,6 +51,12 @@ std::string stage_key(const std::string& stage, const nlohmann::json& parameters
   return d.hex();
 }
 
+std::string bytes_digest(const void* data, std::size_t size) {
+  Digest d;
+  d.add(data, size);
+  return d.hex();
+}
+
 std::string files_digest(const std::vector<std::filesystem::path>& files) {
   Digest d;
   std::array<char, 1 << 16> buffer{};

@@ -31,6 +31,9 @@ class FileLock;
 std::string stage_key(const std::string& stage, const nlohmann::json& parameters,
                       const std::vector<std::string>& upstream_keys);
 
+// The digest of bytes in memory (e.g. a decoded photo's pixels).
+std::string bytes_digest(const void* data, std::size_t size);
+
 // The digest of files' names, sizes and contents (for the photos a run starts from).
 std::string files_digest(const std::vector<std::filesystem::path>& files);
 
