@@ -1,3 +1,5 @@
-hs_library(sfm SOURCES colmap_runner.cc pose_error.cc DEPS hs::io)
+find_package(SQLite3 REQUIRED)
+hs_library(sfm SOURCES colmap_runner.cc pose_error.cc sift_matching.cc DEPS hs::io SQLite::SQLite3)
 hs_test(pose_error SOURCES pose_error_test.cc DEPS hs::sfm)
+hs_test(sift_matching SOURCES sift_matching_test.cc DEPS hs::sfm SQLite::SQLite3)
 hs_test(colmap_runner SOURCES colmap_runner_test.cc DEPS hs::sfm hs::synth TIMEOUT 900 LABEL integration)

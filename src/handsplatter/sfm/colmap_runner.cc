@@ -7,7 +7,9 @@
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/image.h"
 #include "handsplatter/core/log.h"
+#include "handsplatter/core/parallel.h"
 #include "handsplatter/core/subprocess.h"
+#include "handsplatter/sfm/sift_matching.h"
 
 namespace hs {
 
@@ -134,6 +136,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
                std::to_string(options.max_image_size), "--SiftExtraction.first_octave",
                std::to_string(first_octave), "--SiftExtraction.max_num_features",
                std::to_string(options.max_features)});
+  number_images_by_name(database);
   const int n = static_cast<int>(image_names.size());
   // COLMAP's pair list is a name and a name per line, split at spaces; its own sequential
   // matcher (no wrap-around) serves names it could not read back.
@@ -142,21 +145,33 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   });
   // COLMAP's sequential matcher pairs each image with the next `neighbours`, without wrapping.
   const auto pairs = neighbour_pairs(n, options.neighbours, listable && options.wrap);
-  const auto pairs_file = workspace / "pairs.txt";
-  if (listable) {
-    std::ofstream out(pairs_file);
-    for (const auto& [i, j] : pairs) out << image_names[i] << ' ' << image_names[j] << '\n';
-    if (!out) throw Error("cannot write the image pair list", pairs_file.string());
-  }
+  // Our exact matcher (sift_matching.h: the same matches every run), COLMAP's geometric
+  // verification; a retry matches guided by the first matching's verified geometry, as COLMAP's
+  // guided matching does. Names with spaces cannot go in COLMAP's match list: COLMAP's own
+  // (randomised) matchers take those.
   auto match = [&](const fs::path& db, bool all_pairs, bool guided) {
+    if (listable) {
+      std::vector<std::pair<std::string, std::string>> named;
+      if (all_pairs) {
+        for (int i = 0; i < n; ++i) {
+          for (int j = i + 1; j < n; ++j) named.emplace_back(image_names[i], image_names[j]);
+        }
+      } else {
+        for (const auto& [i, j] : pairs) named.emplace_back(image_names[i], image_names[j]);
+      }
+      const auto raw = workspace / "raw_matches.txt";
+      write_raw_matches(db, named, SiftMatchOptions{}, options.threads > 0 ? options.threads : thread_count(),
+                        raw, guided ? database : fs::path());
+      colmap.step("matches_importer",
+                  {"--database_path", db.string(), "--match_list_path", raw.string(), "--match_type",
+                   "raw", "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", threads});
+      return;
+    }
     std::vector<std::string> args = {"--database_path", db.string(), "--SiftMatching.use_gpu", "0",
                                      "--SiftMatching.num_threads", threads};
     if (guided) args.insert(args.end(), {"--SiftMatching.guided_matching", "1"});
     if (all_pairs) {
       colmap.step("exhaustive_matcher", args);
-    } else if (listable) {
-      args.insert(args.end(), {"--match_list_path", pairs_file.string(), "--match_type", "pairs"});
-      colmap.step("matches_importer", args);
     } else {
       args.insert(args.end(), {"--SequentialMatching.overlap", std::to_string(options.neighbours),
                                "--SequentialMatching.quadratic_overlap", "0"});
@@ -207,8 +222,8 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     log_warning("COLMAP registered " + std::to_string(result.registered) + " of " +
                 std::to_string(result.total) + " images; " + next);
   };
-  // Looser thresholds on the matches there are cost a mapping each; guided matching costs up to
-  // four times the first matching (BENCHMARKS.md, measure), so it comes after them.
+  // Looser thresholds on the matches there are cost a mapping each; matching again costs more,
+  // so it comes after them.
   for (std::size_t k = 0; k < options.retries.size() && too_few(); ++k) {
     report("mapping again with looser registration (" + std::to_string(options.retries[k].min_inliers) + " inliers)");
     const fs::path models = workspace / ("sparse_looser" + std::to_string(k + 1));
@@ -217,7 +232,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     keep_largest(models);
   }
   bool retry_database_made = false;
-  auto guided_match = [&](bool all_pairs) {
+  auto retry_match = [&](bool all_pairs) {
     if (!retry_database_made) fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
     retry_database_made = true;
     match(retry_database, all_pairs, true);
@@ -225,7 +240,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   for (std::size_t k = 0; k < options.retries.size() && too_few(); ++k) {
     report("mapping again with looser registration (" + std::to_string(options.retries[k].min_inliers) +
            " inliers)" + (k == 0 ? " after guided matching" : ""));
-    if (k == 0) guided_match(all_first);
+    if (k == 0) retry_match(all_first);
     const fs::path models = workspace / ("sparse_retry" + std::to_string(k + 1));
     map(retry_database, models, &options.retries[k]);
     ++result.retries;
@@ -235,7 +250,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   // Last, as on a walk the pairs it adds see too little of each other to register a view.
   if (too_few() && options.matcher == ColmapMatcher::kAuto && n <= options.exhaustive_up_to) {
     report("matching every pair of photos");
-    guided_match(true);
+    retry_match(true);
     const fs::path models = workspace / "sparse_all_pairs";
     map(retry_database, models, options.retries.empty() ? nullptr : &options.retries.back());
     result.widened = true;

@@ -3,13 +3,15 @@
 //   feature_extractor (one shared camera, images capped at max_image_size)
 //   -> matching: each image with its `neighbours` on either side in file order, the last wrapping
 //      round to the first (`wrap`: a capture is a walk around the hand; a full circle closes), or
-//      every pair (kExhaustive)
+//      every pair (kExhaustive), by our exact matcher (sift_matching.h: the same matches on every
+//      run, so the same photos give the same poses) and COLMAP's geometric verification
+//      (matches_importer, raw); image names with spaces fall back to COLMAP's own matchers
 //   -> mapper -> the model with the most registered images
 //   -> while the largest model registers fewer than `retry_below` of the images: mapped again
 //      with looser absolute-pose thresholds, each of `retries` in turn; then the same features
-//      matched again with guided matching (more inliers on wide baselines, once) and mapped with
-//      each of `retries` again
-//   -> kAuto, when still too few: every pair matched (guided) and mapped with the loosest
+//      matched again guided by the first matching's verified geometry (more inliers on wide
+//      baselines, once) and mapped with each of `retries` again
+//   -> kAuto, when still too few: every pair matched (as the retry) and mapped with the loosest
 //      thresholds, for photos whose file order is not the order they were taken in
 //   the largest of all the models is kept.
 //

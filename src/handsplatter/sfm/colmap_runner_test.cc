@@ -12,6 +12,7 @@
 #include <Eigen/Geometry>
 
 #include "handsplatter/core/error.h"
+#include "handsplatter/core/file_util.h"
 #include "handsplatter/core/image.h"
 #include "handsplatter/sfm/pose_error.h"
 #include "handsplatter/synth/test_capture.h"
@@ -56,6 +57,17 @@ TEST(ColmapRunner, RegistersTheCaptureWithTheTrueCameraCentres) {
   // Within 2% of the arc's extent (a few millimetres on a ~40 cm arc), and within a degree.
   EXPECT_LT(error.max_centre_error, 0.02 * extent) << "worst centre error " << error.max_centre_error << " mm over " << extent;
   EXPECT_LT(error.max_rotation_deg, 1.0);
+
+  // The same photos again, in a fresh workspace: the same model to the byte (our matcher and
+  // the images' numbering by name make COLMAP repeatable; sift_matching.h).
+  const auto again = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_ws_again";
+  std::filesystem::remove_all(again);
+  const SfmResult repeat = run_colmap(images, before, again, ColmapOptions{});
+  EXPECT_EQ(repeat.registered, result.registered);
+  for (const char* file : {"cameras.bin", "images.bin", "points3D.bin"}) {
+    EXPECT_EQ(read_file(repeat.model_folder / file), read_file(result.model_folder / file)) << file;
+  }
+  std::filesystem::remove_all(again);
 }
 
 TEST(ColmapRunner, NeighbourPairsWrapRoundAndNeverRepeat) {

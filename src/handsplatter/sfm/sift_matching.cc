@@ -1,0 +1,299 @@
+#include "handsplatter/sfm/sift_matching.h"
+
+#include <sqlite3.h>
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <cstring>
+#include <memory>
+#include <numbers>
+#include <optional>
+#include <sstream>
+
+#include "handsplatter/core/error.h"
+#include "handsplatter/core/file_util.h"
+#include "handsplatter/core/parallel.h"
+
+namespace hs {
+namespace {
+
+// COLMAP scales each SIFT descriptor to length 512 before rounding to uint8.
+constexpr double kUnitDot = 1.0 / (512.0 * 512.0);
+// COLMAP's SiftMatching.max_error: the epipolar distance guided matching allows.
+constexpr double kGuidedMaxErrorPx = 4.0;
+
+struct Best {
+  int index = -1;
+  float dot = -1, second = -1;
+};
+
+// Angle between two descriptors from their dot product, as COLMAP's matcher computes it.
+double angle_of(float dot) { return std::acos(std::min(static_cast<double>(dot) * kUnitDot, 1.0)); }
+
+bool passes(const Best& b, const SiftMatchOptions& o) {
+  if (b.index < 0) return false;
+  const double best = angle_of(b.dot);
+  if (best > o.max_distance) return false;
+  // With a single candidate there is no second: the ratio test passes.
+  const double second = b.second < 0 ? std::numbers::pi / 2 : angle_of(b.second);
+  return best < o.max_ratio * second;
+}
+
+struct Sqlite {
+  sqlite3* db = nullptr;
+  ~Sqlite() { sqlite3_close(db); }
+};
+struct Statement {
+  sqlite3_stmt* s = nullptr;
+  ~Statement() { sqlite3_finalize(s); }
+};
+
+}  // namespace
+
+std::vector<std::pair<int, int>> match_sift(const SiftDescriptors& a, const SiftDescriptors& b,
+                                            const SiftMatchOptions& options,
+                                            const std::function<bool(int, int)>& allowed) {
+  std::vector<std::pair<int, int>> matches;
+  if (a.rows() == 0 || b.rows() == 0) return matches;
+  const Eigen::MatrixXf dots = a.cast<float>() * b.cast<float>().transpose();
+  std::vector<Best> row(a.rows()), column(b.rows());
+  for (Eigen::Index j = 0; j < dots.cols(); ++j) {
+    for (Eigen::Index i = 0; i < dots.rows(); ++i) {
+      if (allowed && !allowed(static_cast<int>(i), static_cast<int>(j))) continue;
+      const float d = dots(i, j);
+      // Strictly greater: of equal dots the lower index wins, the same on every run.
+      for (auto [best, other] : {std::pair{&row[i], static_cast<int>(j)}, std::pair{&column[j], static_cast<int>(i)}}) {
+        if (d > best->dot) {
+          best->second = best->dot;
+          best->dot = d;
+          best->index = other;
+        } else if (d > best->second) {
+          best->second = d;
+        }
+      }
+    }
+  }
+  for (int i = 0; i < static_cast<int>(row.size()); ++i) {
+    if (!passes(row[i], options)) continue;
+    const int j = row[i].index;
+    if (options.cross_check && (!passes(column[j], options) || column[j].index != i)) continue;
+    matches.emplace_back(i, j);
+  }
+  return matches;
+}
+
+void number_images_by_name(const std::filesystem::path& database) {
+  Sqlite db;
+  if (sqlite3_open_v2(database.c_str(), &db.db, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
+    throw Error(std::string("cannot open COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
+  }
+  auto exec = [&](const char* sql) {
+    char* message = nullptr;
+    if (sqlite3_exec(db.db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
+      const std::string why = message ? message : sqlite3_errmsg(db.db);
+      sqlite3_free(message);
+      sqlite3_exec(db.db, "ROLLBACK", nullptr, nullptr, nullptr);
+      throw Error("cannot renumber the images of COLMAP's database (" + why + ")", database.string());
+    }
+  };
+  exec("BEGIN");
+  {
+    Statement q;
+    if (sqlite3_prepare_v2(db.db, "SELECT COUNT(*) FROM matches", -1, &q.s, nullptr) != SQLITE_OK ||
+        sqlite3_step(q.s) != SQLITE_ROW) {
+      exec("ROLLBACK");
+      throw Error(std::string("not a COLMAP database (") + sqlite3_errmsg(db.db) + ")", database.string());
+    }
+    if (sqlite3_column_int64(q.s, 0) != 0) {
+      exec("ROLLBACK");
+      throw Error("images cannot be renumbered once matched", database.string());
+    }
+  }
+  // Through an offset, so that no two rows share an id half way (ids stay below COLMAP's 2^31-1).
+  exec("CREATE TEMP TABLE hs_order AS SELECT image_id AS old, ROW_NUMBER() OVER (ORDER BY name) AS new "
+       "FROM images");
+  for (const char* table : {"images", "keypoints", "descriptors"}) {
+    const std::string t = table;
+    exec(("UPDATE " + t + " SET image_id = image_id + 1000000000").c_str());
+    exec(("UPDATE " + t + " SET image_id = (SELECT new FROM hs_order WHERE old + 1000000000 = " + t +
+          ".image_id)").c_str());
+  }
+  exec("UPDATE sqlite_sequence SET seq = (SELECT COUNT(*) FROM images) WHERE name = 'images'");
+  exec("DROP TABLE hs_order");
+  exec("COMMIT");
+}
+
+std::vector<std::pair<int, int>> match_sift_guided(const SiftDescriptors& a, const SiftDescriptors& b,
+                                                   const std::vector<Eigen::Vector2d>& points_a,
+                                                   const std::vector<Eigen::Vector2d>& points_b,
+                                                   const Eigen::Matrix3d& F, double max_error_px,
+                                                   const SiftMatchOptions& options) {
+  const double max_squared = max_error_px * max_error_px;
+  return match_sift(a, b, options, [&](int i, int j) {
+    const Eigen::Vector3d x1(points_a[i].x(), points_a[i].y(), 1.0);
+    const Eigen::Vector3d x2(points_b[j].x(), points_b[j].y(), 1.0);
+    const Eigen::Vector3d Fx1 = F * x1;
+    const Eigen::Vector3d Ftx2 = F.transpose() * x2;
+    const double e = x2.dot(Fx1);
+    const double den = Fx1.x() * Fx1.x() + Fx1.y() * Fx1.y() + Ftx2.x() * Ftx2.x() + Ftx2.y() * Ftx2.y();
+    return den > 0 && e * e / den <= max_squared;
+  });
+}
+
+namespace {
+
+void open_read_only(Sqlite& db, const std::filesystem::path& database) {
+  if (sqlite3_open_v2(database.c_str(), &db.db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    throw Error(std::string("cannot open COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
+  }
+}
+
+void prepare(Sqlite& db, Statement& q, const char* sql, const std::filesystem::path& database) {
+  if (sqlite3_prepare_v2(db.db, sql, -1, &q.s, nullptr) != SQLITE_OK) {
+    throw Error(std::string("not a COLMAP database (") + sqlite3_errmsg(db.db) + ")", database.string());
+  }
+}
+
+// Each image's keypoint positions (COLMAP's first two float columns), by name.
+std::map<std::string, std::vector<Eigen::Vector2d>> read_keypoints(const std::filesystem::path& database) {
+  Sqlite db;
+  open_read_only(db, database);
+  Statement q;
+  prepare(db, q,
+          "SELECT images.name, keypoints.rows, keypoints.cols, keypoints.data FROM images "
+          "JOIN keypoints ON images.image_id = keypoints.image_id",
+          database);
+  std::map<std::string, std::vector<Eigen::Vector2d>> out;
+  while (sqlite3_step(q.s) == SQLITE_ROW) {
+    const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
+    const std::int64_t rows = sqlite3_column_int64(q.s, 1), cols = sqlite3_column_int64(q.s, 2);
+    const auto* data = static_cast<const float*>(sqlite3_column_blob(q.s, 3));
+    if (rows < 0 || (rows > 0 && (cols < 2 || !data ||
+                                  sqlite3_column_bytes(q.s, 3) != rows * cols * static_cast<std::int64_t>(sizeof(float))))) {
+      throw Error("keypoints of image '" + std::string(name ? name : "") + "' do not fit their size", database.string());
+    }
+    auto& points = out[name ? name : ""];
+    for (std::int64_t r = 0; r < rows; ++r) points.emplace_back(data[r * cols], data[r * cols + 1]);
+  }
+  return out;
+}
+
+// The fundamental matrix COLMAP's verification found for each pair that kept inliers, keyed by
+// the two names in the database's order.
+std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> read_fundamentals(
+    const std::filesystem::path& database) {
+  Sqlite db;
+  open_read_only(db, database);
+  Statement q;
+  prepare(db, q,
+          "SELECT a.name, b.name, g.F FROM two_view_geometries g "
+          "JOIN images a ON a.image_id = g.pair_id / 2147483647 "
+          "JOIN images b ON b.image_id = g.pair_id % 2147483647 WHERE g.rows > 0",
+          database);
+  std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> out;
+  while (sqlite3_step(q.s) == SQLITE_ROW) {
+    if (sqlite3_column_bytes(q.s, 2) != 9 * static_cast<int>(sizeof(double))) continue;
+    Eigen::Matrix<double, 3, 3, Eigen::RowMajor> F;
+    std::memcpy(F.data(), sqlite3_column_blob(q.s, 2), sizeof(double) * 9);
+    if (F.isZero()) continue;
+    out[{reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0)),
+         reinterpret_cast<const char*>(sqlite3_column_text(q.s, 1))}] = F;
+  }
+  return out;
+}
+
+}  // namespace
+
+std::vector<std::pair<std::string, SiftDescriptors>> read_sift_descriptors(
+    const std::filesystem::path& database) {
+  Sqlite db;
+  if (sqlite3_open_v2(database.c_str(), &db.db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
+    throw Error(std::string("cannot open COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
+  }
+  Statement q;
+  const char* sql =
+      "SELECT images.name, descriptors.rows, descriptors.cols, descriptors.data FROM images "
+      "JOIN descriptors ON images.image_id = descriptors.image_id ORDER BY images.image_id";
+  if (sqlite3_prepare_v2(db.db, sql, -1, &q.s, nullptr) != SQLITE_OK) {
+    throw Error(std::string("not a COLMAP database (") + sqlite3_errmsg(db.db) + ")", database.string());
+  }
+  std::vector<std::pair<std::string, SiftDescriptors>> out;
+  int step;
+  while ((step = sqlite3_step(q.s)) == SQLITE_ROW) {
+    const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
+    const std::int64_t rows = sqlite3_column_int64(q.s, 1);
+    const std::int64_t cols = sqlite3_column_int64(q.s, 2);
+    const void* blob = sqlite3_column_blob(q.s, 3);
+    const std::int64_t bytes = sqlite3_column_bytes(q.s, 3);
+    const std::string image = name ? name : "";
+    if (rows < 0 || (rows > 0 && cols != 128) || bytes != rows * cols || (rows > 0 && !blob)) {
+      throw Error("descriptors of image '" + image + "' are not " + std::to_string(rows) +
+                      " x 128 bytes",
+                  database.string());
+    }
+    SiftDescriptors d(rows, 128);
+    if (rows > 0) std::memcpy(d.data(), blob, static_cast<std::size_t>(bytes));
+    out.emplace_back(image, std::move(d));
+  }
+  if (step != SQLITE_DONE) {
+    throw Error(std::string("cannot read COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
+  }
+  return out;
+}
+
+std::size_t write_raw_matches(const std::filesystem::path& database,
+                              const std::vector<std::pair<std::string, std::string>>& pairs,
+                              const SiftMatchOptions& options, int threads,
+                              const std::filesystem::path& list, const std::filesystem::path& guide) {
+  const auto images = read_sift_descriptors(database);
+  std::map<std::string, std::vector<Eigen::Vector2d>> keypoints;
+  std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> fundamentals;
+  if (!guide.empty()) {
+    keypoints = read_keypoints(database);
+    fundamentals = read_fundamentals(guide);
+  }
+  std::map<std::string, const SiftDescriptors*> by_name;
+  for (const auto& [name, d] : images) by_name[name] = &d;
+  for (const auto& [first, second] : pairs) {
+    for (const std::string* name : {&first, &second}) {
+      if (!by_name.contains(*name)) {
+        throw Error("no descriptors for image '" + *name + "'", database.string());
+      }
+    }
+  }
+  std::vector<std::vector<std::pair<int, int>>> matches(pairs.size());
+  parallel_for(
+      pairs.size(),
+      [&](std::size_t begin, std::size_t end, int) {
+        for (std::size_t p = begin; p < end; ++p) {
+          const auto& [first, second] = pairs[p];
+          // The database keys a pair in its id order; the other order takes F's transpose.
+          std::optional<Eigen::Matrix3d> F;
+          if (const auto it = fundamentals.find({first, second}); it != fundamentals.end()) F = it->second;
+          if (const auto it = fundamentals.find({second, first}); it != fundamentals.end()) F = it->second.transpose();
+          const auto points_a = keypoints.find(first), points_b = keypoints.find(second);
+          if (F && points_a != keypoints.end() && points_b != keypoints.end() &&
+              points_a->second.size() == static_cast<std::size_t>(by_name.at(first)->rows()) &&
+              points_b->second.size() == static_cast<std::size_t>(by_name.at(second)->rows())) {
+            matches[p] = match_sift_guided(*by_name.at(first), *by_name.at(second), points_a->second,
+                                           points_b->second, *F, kGuidedMaxErrorPx, options);
+          } else {
+            matches[p] = match_sift(*by_name.at(first), *by_name.at(second), options);
+          }
+        }
+      },
+      std::max(threads, 1));
+  std::ostringstream text;
+  std::size_t total = 0;
+  for (std::size_t p = 0; p < pairs.size(); ++p) {
+    text << pairs[p].first << ' ' << pairs[p].second << '\n';
+    for (const auto& [i, j] : matches[p]) text << i << ' ' << j << '\n';
+    text << '\n';
+    total += matches[p].size();
+  }
+  write_text_atomic(list, text.str());
+  return total;
+}
+
+}  // namespace hs
