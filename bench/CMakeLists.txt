@@ -14,6 +14,7 @@ hs_bench(nn SOURCES nn_bench.cc DEPS hs::nn)
 hs_bench(io SOURCES io_bench.cc DEPS hs::io)
 hs_bench(stats SOURCES stats_bench.cc DEPS hs::stats)
 hs_bench(segment SOURCES segment_bench.cc DEPS hs::segment hs::hands hs::synth hs::core)
+hs_bench(sfm SOURCES sfm_bench.cc DEPS hs::sfm)
 
 # Not a Google Benchmark: re-scores finished workspaces (see the file's comment).
 add_executable(bench_rescore rescore.cc)

@@ -68,12 +68,13 @@ check "measure: a read-only output folder" 1 "${as_user[@]}" "$bin" measure "$me
 grep -q "^handsplatter: cannot create the output folder (Permission denied): $measure_tmp/readonly/ws$" /tmp/hs_cli_err.$$ \
   || { echo "FAIL: measure: read-only folder message"; cat /tmp/hs_cli_err.$$; fail=1; }
 chmod 755 "$measure_tmp/readonly"
-# Killed during a stage (SIGKILL or Ctrl-C to the whole process group, COLMAP with it), then
-# run again: the same angles, to the byte, as a run never interrupted (a run is repeatable).
+# Killed during a stage (SIGKILL, or SIGTERM as a scheduler sends it, to the whole process group,
+# COLMAP with it), then run again: the same angles, to the byte, as a run never interrupted (a
+# run is repeatable). (Not SIGINT: a background job of a script ignores it.)
 "$bin" -q synth --out "$measure_tmp/cap" --views 16 --size 480x360 --seed 5 >/dev/null
 "$bin" -q measure "$measure_tmp/cap/images" --out "$measure_tmp/whole" >/dev/null 2>&1 \
   || { echo "FAIL: measure: the uninterrupted run"; fail=1; }
-for kill_in in poses:KILL landmarks:INT; do
+for kill_in in poses:KILL masks:TERM; do
   stage=${kill_in%%:*} signal=${kill_in##*:} ws="$measure_tmp/killed_$stage"
   setsid "$bin" -q measure "$measure_tmp/cap/images" --out "$ws" >/dev/null 2>&1 &
   pid=$!
