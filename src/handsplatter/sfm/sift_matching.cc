@@ -49,6 +49,24 @@ struct Statement {
   ~Statement() { sqlite3_finalize(s); }
 };
 
+void open_database(Sqlite& db, const std::filesystem::path& database, int flags) {
+  if (sqlite3_open_v2(database.c_str(), &db.db, flags, nullptr) != SQLITE_OK) {
+    throw Error(std::string("cannot open COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
+  }
+}
+
+void prepare(Sqlite& db, Statement& q, const char* sql, const std::filesystem::path& database) {
+  if (sqlite3_prepare_v2(db.db, sql, -1, &q.s, nullptr) != SQLITE_OK) {
+    throw Error(std::string("not a COLMAP database (") + sqlite3_errmsg(db.db) + ")", database.string());
+  }
+}
+
+void check_done(Sqlite& db, int step, const std::filesystem::path& database) {
+  if (step != SQLITE_DONE) {
+    throw Error(std::string("cannot read COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
+  }
+}
+
 }  // namespace
 
 std::vector<std::pair<int, int>> match_sift(const SiftDescriptors& a, const SiftDescriptors& b,
@@ -85,9 +103,7 @@ std::vector<std::pair<int, int>> match_sift(const SiftDescriptors& a, const Sift
 
 void number_images_by_name(const std::filesystem::path& database) {
   Sqlite db;
-  if (sqlite3_open_v2(database.c_str(), &db.db, SQLITE_OPEN_READWRITE, nullptr) != SQLITE_OK) {
-    throw Error(std::string("cannot open COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
-  }
+  open_database(db, database, SQLITE_OPEN_READWRITE);
   auto exec = [&](const char* sql) {
     char* message = nullptr;
     if (sqlite3_exec(db.db, sql, nullptr, nullptr, &message) != SQLITE_OK) {
@@ -143,29 +159,18 @@ std::vector<std::pair<int, int>> match_sift_guided(const SiftDescriptors& a, con
 
 namespace {
 
-void open_read_only(Sqlite& db, const std::filesystem::path& database) {
-  if (sqlite3_open_v2(database.c_str(), &db.db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    throw Error(std::string("cannot open COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
-  }
-}
-
-void prepare(Sqlite& db, Statement& q, const char* sql, const std::filesystem::path& database) {
-  if (sqlite3_prepare_v2(db.db, sql, -1, &q.s, nullptr) != SQLITE_OK) {
-    throw Error(std::string("not a COLMAP database (") + sqlite3_errmsg(db.db) + ")", database.string());
-  }
-}
-
 // Each image's keypoint positions (COLMAP's first two float columns), by name.
 std::map<std::string, std::vector<Eigen::Vector2d>> read_keypoints(const std::filesystem::path& database) {
   Sqlite db;
-  open_read_only(db, database);
+  open_database(db, database, SQLITE_OPEN_READONLY);
   Statement q;
   prepare(db, q,
           "SELECT images.name, keypoints.rows, keypoints.cols, keypoints.data FROM images "
           "JOIN keypoints ON images.image_id = keypoints.image_id",
           database);
   std::map<std::string, std::vector<Eigen::Vector2d>> out;
-  while (sqlite3_step(q.s) == SQLITE_ROW) {
+  int step;
+  while ((step = sqlite3_step(q.s)) == SQLITE_ROW) {
     const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
     const std::int64_t rows = sqlite3_column_int64(q.s, 1), cols = sqlite3_column_int64(q.s, 2);
     const auto* data = static_cast<const float*>(sqlite3_column_blob(q.s, 3));
@@ -176,6 +181,7 @@ std::map<std::string, std::vector<Eigen::Vector2d>> read_keypoints(const std::fi
     auto& points = out[name ? name : ""];
     for (std::int64_t r = 0; r < rows; ++r) points.emplace_back(data[r * cols], data[r * cols + 1]);
   }
+  check_done(db, step, database);
   return out;
 }
 
@@ -184,7 +190,7 @@ std::map<std::string, std::vector<Eigen::Vector2d>> read_keypoints(const std::fi
 std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> read_fundamentals(
     const std::filesystem::path& database) {
   Sqlite db;
-  open_read_only(db, database);
+  open_database(db, database, SQLITE_OPEN_READONLY);
   Statement q;
   prepare(db, q,
           "SELECT a.name, b.name, g.F FROM two_view_geometries g "
@@ -192,7 +198,8 @@ std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> read_fundamentals
           "JOIN images b ON b.image_id = g.pair_id % 2147483647 WHERE g.rows > 0",
           database);
   std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> out;
-  while (sqlite3_step(q.s) == SQLITE_ROW) {
+  int step;
+  while ((step = sqlite3_step(q.s)) == SQLITE_ROW) {
     if (sqlite3_column_bytes(q.s, 2) != 9 * static_cast<int>(sizeof(double))) continue;
     Eigen::Matrix<double, 3, 3, Eigen::RowMajor> F;
     std::memcpy(F.data(), sqlite3_column_blob(q.s, 2), sizeof(double) * 9);
@@ -200,6 +207,7 @@ std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> read_fundamentals
     out[{reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0)),
          reinterpret_cast<const char*>(sqlite3_column_text(q.s, 1))}] = F;
   }
+  check_done(db, step, database);
   return out;
 }
 
@@ -208,16 +216,12 @@ std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> read_fundamentals
 std::vector<std::pair<std::string, SiftDescriptors>> read_sift_descriptors(
     const std::filesystem::path& database) {
   Sqlite db;
-  if (sqlite3_open_v2(database.c_str(), &db.db, SQLITE_OPEN_READONLY, nullptr) != SQLITE_OK) {
-    throw Error(std::string("cannot open COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
-  }
+  open_database(db, database, SQLITE_OPEN_READONLY);
   Statement q;
-  const char* sql =
-      "SELECT images.name, descriptors.rows, descriptors.cols, descriptors.data FROM images "
-      "JOIN descriptors ON images.image_id = descriptors.image_id ORDER BY images.image_id";
-  if (sqlite3_prepare_v2(db.db, sql, -1, &q.s, nullptr) != SQLITE_OK) {
-    throw Error(std::string("not a COLMAP database (") + sqlite3_errmsg(db.db) + ")", database.string());
-  }
+  prepare(db, q,
+          "SELECT images.name, descriptors.rows, descriptors.cols, descriptors.data FROM images "
+          "JOIN descriptors ON images.image_id = descriptors.image_id ORDER BY images.image_id",
+          database);
   std::vector<std::pair<std::string, SiftDescriptors>> out;
   int step;
   while ((step = sqlite3_step(q.s)) == SQLITE_ROW) {
@@ -236,9 +240,7 @@ std::vector<std::pair<std::string, SiftDescriptors>> read_sift_descriptors(
     if (rows > 0) std::memcpy(d.data(), blob, static_cast<std::size_t>(bytes));
     out.emplace_back(image, std::move(d));
   }
-  if (step != SQLITE_DONE) {
-    throw Error(std::string("cannot read COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
-  }
+  check_done(db, step, database);
   return out;
 }
 
