@@ -68,20 +68,22 @@ check "measure: a read-only output folder" 1 "${as_user[@]}" "$bin" measure "$me
 grep -q "^handsplatter: cannot create the output folder (Permission denied): $measure_tmp/readonly/ws$" /tmp/hs_cli_err.$$ \
   || { echo "FAIL: measure: read-only folder message"; cat /tmp/hs_cli_err.$$; fail=1; }
 chmod 755 "$measure_tmp/readonly"
-# Killed during a stage (SIGKILL, or SIGTERM as a scheduler sends it, to the whole process group,
-# COLMAP with it), then run again: the same angles, to the byte, as a run never interrupted (a
-# run is repeatable). (Not SIGINT: a background job of a script ignores it.)
+# Killed during a stage (SIGKILL, or SIGTERM as a scheduler sends it, to the whole process group),
+# then run again: the same angles, to the byte, as a run never interrupted. With the capture's
+# own cameras: our stages are repeatable to the byte, COLMAP under load not quite (BENCHMARKS.md).
+# (Not SIGINT: a background job of a script ignores it.)
 "$bin" -q synth --out "$measure_tmp/cap" --views 16 --size 480x360 --seed 5 >/dev/null
-"$bin" -q measure "$measure_tmp/cap/images" --out "$measure_tmp/whole" >/dev/null 2>&1 \
+cameras=(--colmap "$measure_tmp/cap/truth")
+"$bin" -q measure "$measure_tmp/cap/images" "${cameras[@]}" --out "$measure_tmp/whole" >/dev/null 2>&1 \
   || { echo "FAIL: measure: the uninterrupted run"; fail=1; }
-for kill_in in poses:KILL masks:TERM; do
+for kill_in in landmarks:KILL masks:TERM; do
   stage=${kill_in%%:*} signal=${kill_in##*:} ws="$measure_tmp/killed_$stage"
-  setsid "$bin" -q measure "$measure_tmp/cap/images" --out "$ws" >/dev/null 2>&1 &
+  setsid "$bin" -q measure "$measure_tmp/cap/images" "${cameras[@]}" --out "$ws" >/dev/null 2>&1 &
   pid=$!
   for _ in $(seq 600); do [[ -e $ws/.$stage.partial ]] && break; sleep 0.05; done
   kill "-$signal" -- "-$pid" 2>/dev/null; wait "$pid" 2>/dev/null
   [[ ! -e $ws/result.json ]] || { echo "FAIL: measure: a run killed in $stage left result.json"; fail=1; }
-  check "measure: killed ($signal) during $stage, then run again" 0 "$bin" -q measure "$measure_tmp/cap/images" --out "$ws"
+  check "measure: killed ($signal) during $stage, then run again" 0 "$bin" -q measure "$measure_tmp/cap/images" "${cameras[@]}" --out "$ws"
   cmp -s "$measure_tmp/whole/angles_all.csv" "$ws/angles_all.csv" \
     || { echo "FAIL: measure: killed in $stage and resumed, the angles differ"; diff "$measure_tmp/whole/angles.csv" "$ws/angles.csv"; fail=1; }
 done

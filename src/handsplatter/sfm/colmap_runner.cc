@@ -164,7 +164,9 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
                         raw, guided ? database : fs::path());
       colmap.step("matches_importer",
                   {"--database_path", db.string(), "--match_list_path", raw.string(), "--match_type",
-                   "raw", "--SiftMatching.use_gpu", "0", "--SiftMatching.num_threads", threads});
+                   "raw", "--SiftMatching.use_gpu", "0",
+                   // One verification thread: its RANSAC then draws for the pairs in list order.
+                   "--SiftMatching.num_threads", "1"});
       return;
     }
     std::vector<std::string> args = {"--database_path", db.string(), "--SiftMatching.use_gpu", "0",
@@ -182,7 +184,12 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     fs::create_directories(models);
     std::vector<std::string> args = {"--database_path", db.string(), "--image_path",
                                      image_folder.string(), "--output_path", models.string(),
-                                     "--Mapper.num_threads", threads};
+                                     "--Mapper.num_threads", threads,
+                                     // Ceres sums a multi-threaded bundle adjustment's terms in
+                                     // the order its threads happen to take them: the same
+                                     // matches gave models differing in the last bits, under load.
+                                     "--Mapper.ba_min_num_residuals_for_multi_threading",
+                                     "2000000000"};
     if (looser) {
       args.insert(args.end(), {"--Mapper.abs_pose_min_num_inliers", std::to_string(looser->min_inliers),
                                "--Mapper.abs_pose_min_inlier_ratio",

@@ -58,15 +58,17 @@ TEST(ColmapRunner, RegistersTheCaptureWithTheTrueCameraCentres) {
   EXPECT_LT(error.max_centre_error, 0.02 * extent) << "worst centre error " << error.max_centre_error << " mm over " << extent;
   EXPECT_LT(error.max_rotation_deg, 1.0);
 
-  // The same photos again, in a fresh workspace: the same model to the byte (our matcher and
-  // the images' numbering by name make COLMAP repeatable; sift_matching.h).
+  // The same photos again, in a fresh workspace: the same poses to far below what COLMAP's own
+  // randomised matching moved them by (0.3% of the radius, 0.2-0.4 degrees). Not to the byte:
+  // under load even COLMAP's multi-threaded feature extraction can differ a little
+  // (BENCHMARKS.md, repeatability).
   const auto again = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_ws_again";
   std::filesystem::remove_all(again);
   const SfmResult repeat = run_colmap(images, before, again, ColmapOptions{});
   EXPECT_EQ(repeat.registered, result.registered);
-  for (const char* file : {"cameras.bin", "images.bin", "points3D.bin"}) {
-    EXPECT_EQ(read_file(repeat.model_folder / file), read_file(result.model_folder / file)) << file;
-  }
+  const PoseErrorReport drift = compare_poses(repeat.model, result.model);
+  EXPECT_LT(drift.max_centre_error * error.scale, 0.001 * extent) << drift.max_centre_error;
+  EXPECT_LT(drift.max_rotation_deg, 0.05);
   std::filesystem::remove_all(again);
 }
 
