@@ -31,6 +31,17 @@ struct Best {
 // Angle between two descriptors from their dot product, as COLMAP's matcher computes it.
 double angle_of(float dot) { return std::acos(std::min(static_cast<double>(dot) * kUnitDot, 1.0)); }
 
+// Strictly greater: of equal dots the lower index wins, the same on every run.
+void offer(Best& b, float dot, int index) {
+  if (dot > b.dot) {
+    b.second = b.dot;
+    b.dot = dot;
+    b.index = index;
+  } else if (dot > b.second) {
+    b.second = dot;
+  }
+}
+
 bool passes(const Best& b, const SiftMatchOptions& o) {
   if (b.index < 0) return false;
   const double best = angle_of(b.dot);
@@ -61,7 +72,22 @@ void prepare(Sqlite& db, Statement& q, const char* sql, const std::filesystem::p
   }
 }
 
-void check_done(Sqlite& db, int step, const std::filesystem::path& database) {
+// A read-only query of a COLMAP database: opened, prepared, stepped row by row; done() checks
+// the rows ended rather than failed.
+struct ReadQuery {
+  Sqlite db;
+  Statement q;
+  std::filesystem::path database;
+  int step = SQLITE_OK;
+  ReadQuery(const std::filesystem::path& path, const char* sql) : database(path) {
+    open_database(db, database, SQLITE_OPEN_READONLY);
+    prepare(db, q, sql, database);
+  }
+  bool next() { return (step = sqlite3_step(q.s)) == SQLITE_ROW; }
+  void done();
+};
+
+void ReadQuery::done() {
   if (step != SQLITE_DONE) {
     throw Error(std::string("cannot read COLMAP's database (") + sqlite3_errmsg(db.db) + ")", database.string());
   }
@@ -80,16 +106,8 @@ std::vector<std::pair<int, int>> match_sift(const SiftDescriptors& a, const Sift
     for (Eigen::Index i = 0; i < dots.rows(); ++i) {
       if (allowed && !allowed(static_cast<int>(i), static_cast<int>(j))) continue;
       const float d = dots(i, j);
-      // Strictly greater: of equal dots the lower index wins, the same on every run.
-      for (auto [best, other] : {std::pair{&row[i], static_cast<int>(j)}, std::pair{&column[j], static_cast<int>(i)}}) {
-        if (d > best->dot) {
-          best->second = best->dot;
-          best->dot = d;
-          best->index = other;
-        } else if (d > best->second) {
-          best->second = d;
-        }
-      }
+      offer(row[i], d, static_cast<int>(j));
+      offer(column[j], d, static_cast<int>(i));
     }
   }
   for (int i = 0; i < static_cast<int>(row.size()); ++i) {
@@ -161,27 +179,23 @@ namespace {
 
 // Each image's keypoint positions (COLMAP's first two float columns), by name.
 std::map<std::string, std::vector<Eigen::Vector2d>> read_keypoints(const std::filesystem::path& database) {
-  Sqlite db;
-  open_database(db, database, SQLITE_OPEN_READONLY);
-  Statement q;
-  prepare(db, q,
-          "SELECT images.name, keypoints.rows, keypoints.cols, keypoints.data FROM images "
-          "JOIN keypoints ON images.image_id = keypoints.image_id",
-          database);
+  ReadQuery query(database,
+                  "SELECT images.name, keypoints.rows, keypoints.cols, keypoints.data FROM images "
+                  "JOIN keypoints ON images.image_id = keypoints.image_id");
+  sqlite3_stmt* q = query.q.s;
   std::map<std::string, std::vector<Eigen::Vector2d>> out;
-  int step;
-  while ((step = sqlite3_step(q.s)) == SQLITE_ROW) {
-    const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
-    const std::int64_t rows = sqlite3_column_int64(q.s, 1), cols = sqlite3_column_int64(q.s, 2);
-    const auto* data = static_cast<const float*>(sqlite3_column_blob(q.s, 3));
+  while (query.next()) {
+    const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q, 0));
+    const std::int64_t rows = sqlite3_column_int64(q, 1), cols = sqlite3_column_int64(q, 2);
+    const auto* data = static_cast<const float*>(sqlite3_column_blob(q, 3));
     if (rows < 0 || (rows > 0 && (cols < 2 || !data ||
-                                  sqlite3_column_bytes(q.s, 3) != rows * cols * static_cast<std::int64_t>(sizeof(float))))) {
+                                  sqlite3_column_bytes(q, 3) != rows * cols * static_cast<std::int64_t>(sizeof(float))))) {
       throw Error("keypoints of image '" + std::string(name ? name : "") + "' do not fit their size", database.string());
     }
     auto& points = out[name ? name : ""];
     for (std::int64_t r = 0; r < rows; ++r) points.emplace_back(data[r * cols], data[r * cols + 1]);
   }
-  check_done(db, step, database);
+  query.done();
   return out;
 }
 
@@ -189,25 +203,21 @@ std::map<std::string, std::vector<Eigen::Vector2d>> read_keypoints(const std::fi
 // the two names in the database's order.
 std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> read_fundamentals(
     const std::filesystem::path& database) {
-  Sqlite db;
-  open_database(db, database, SQLITE_OPEN_READONLY);
-  Statement q;
-  prepare(db, q,
-          "SELECT a.name, b.name, g.F FROM two_view_geometries g "
-          "JOIN images a ON a.image_id = g.pair_id / 2147483647 "
-          "JOIN images b ON b.image_id = g.pair_id % 2147483647 WHERE g.rows > 0",
-          database);
+  ReadQuery query(database,
+                  "SELECT a.name, b.name, g.F FROM two_view_geometries g "
+                  "JOIN images a ON a.image_id = g.pair_id / 2147483647 "
+                  "JOIN images b ON b.image_id = g.pair_id % 2147483647 WHERE g.rows > 0");
+  sqlite3_stmt* q = query.q.s;
   std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> out;
-  int step;
-  while ((step = sqlite3_step(q.s)) == SQLITE_ROW) {
-    if (sqlite3_column_bytes(q.s, 2) != 9 * static_cast<int>(sizeof(double))) continue;
+  while (query.next()) {
+    if (sqlite3_column_bytes(q, 2) != 9 * static_cast<int>(sizeof(double))) continue;
     Eigen::Matrix<double, 3, 3, Eigen::RowMajor> F;
-    std::memcpy(F.data(), sqlite3_column_blob(q.s, 2), sizeof(double) * 9);
+    std::memcpy(F.data(), sqlite3_column_blob(q, 2), sizeof(double) * 9);
     if (F.isZero()) continue;
-    out[{reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0)),
-         reinterpret_cast<const char*>(sqlite3_column_text(q.s, 1))}] = F;
+    out[{reinterpret_cast<const char*>(sqlite3_column_text(q, 0)),
+         reinterpret_cast<const char*>(sqlite3_column_text(q, 1))}] = F;
   }
-  check_done(db, step, database);
+  query.done();
   return out;
 }
 
@@ -215,21 +225,17 @@ std::map<std::pair<std::string, std::string>, Eigen::Matrix3d> read_fundamentals
 
 std::vector<std::pair<std::string, SiftDescriptors>> read_sift_descriptors(
     const std::filesystem::path& database) {
-  Sqlite db;
-  open_database(db, database, SQLITE_OPEN_READONLY);
-  Statement q;
-  prepare(db, q,
-          "SELECT images.name, descriptors.rows, descriptors.cols, descriptors.data FROM images "
-          "JOIN descriptors ON images.image_id = descriptors.image_id ORDER BY images.image_id",
-          database);
+  ReadQuery query(database,
+                  "SELECT images.name, descriptors.rows, descriptors.cols, descriptors.data FROM images "
+                  "JOIN descriptors ON images.image_id = descriptors.image_id ORDER BY images.image_id");
+  sqlite3_stmt* q = query.q.s;
   std::vector<std::pair<std::string, SiftDescriptors>> out;
-  int step;
-  while ((step = sqlite3_step(q.s)) == SQLITE_ROW) {
-    const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 0));
-    const std::int64_t rows = sqlite3_column_int64(q.s, 1);
-    const std::int64_t cols = sqlite3_column_int64(q.s, 2);
-    const void* blob = sqlite3_column_blob(q.s, 3);
-    const std::int64_t bytes = sqlite3_column_bytes(q.s, 3);
+  while (query.next()) {
+    const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q, 0));
+    const std::int64_t rows = sqlite3_column_int64(q, 1);
+    const std::int64_t cols = sqlite3_column_int64(q, 2);
+    const void* blob = sqlite3_column_blob(q, 3);
+    const std::int64_t bytes = sqlite3_column_bytes(q, 3);
     const std::string image = name ? name : "";
     if (rows < 0 || (rows > 0 && cols != 128) || bytes != rows * cols || (rows > 0 && !blob)) {
       throw Error("descriptors of image '" + image + "' are not " + std::to_string(rows) +
@@ -240,7 +246,7 @@ std::vector<std::pair<std::string, SiftDescriptors>> read_sift_descriptors(
     if (rows > 0) std::memcpy(d.data(), blob, static_cast<std::size_t>(bytes));
     out.emplace_back(image, std::move(d));
   }
-  check_done(db, step, database);
+  query.done();
   return out;
 }
 
