@@ -10,7 +10,10 @@
 #include <fstream>
 #include <sstream>
 
+#include <opencv2/imgproc.hpp>
+
 #include "handsplatter/core/error.h"
+#include "handsplatter/core/image.h"
 #include "handsplatter/pipeline/measure_testing.h"
 #include "handsplatter/synth/test_capture.h"
 
@@ -192,6 +195,35 @@ TEST(Measure, RefusesTooFewRegisteredViews) {
     EXPECT_NE(e.what_part().find("5 of 5 views have camera poses"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(out / "poses"));  // no stage that looks complete
+}
+
+// Photos of the table without the hand (the capture's hand painted out with the table's
+// colour through its true masks): the landmarks stage fails saying what to check, and leaves
+// no landmarks stage that looks complete.
+TEST(Measure, NoHandInAnyPhotoIsAClearError) {
+  const auto out = std::filesystem::temp_directory_path() / "hs_measure_test_no_hand";
+  const auto photos = std::filesystem::temp_directory_path() / "hs_measure_test_no_hand_photos";
+  std::filesystem::remove_all(out);
+  std::filesystem::remove_all(photos);
+  std::filesystem::create_directories(photos);
+  for (const auto& entry : std::filesystem::directory_iterator(capture() / "images")) {
+    cv::Mat image = read_image_rgb(entry.path());
+    cv::Mat hand = read_mask(capture() / "truth" / "masks" / entry.path().filename());
+    cv::dilate(hand, hand, cv::Mat(), cv::Point(-1, -1), 8);
+    image.setTo(cv::mean(image, ~hand), hand);
+    write_image(photos / entry.path().filename(), image);
+  }
+  try {
+    run_measure(photos, out, quick_options());
+    FAIL() << "measured a hand that is not in the photos";
+  } catch (const Error& e) {
+    EXPECT_NE(e.what_part().find("no hand found in any of the 24 views"), std::string::npos) << e.what();
+  }
+  EXPECT_TRUE(std::filesystem::exists(out / "poses" / ".stage.json"));
+  EXPECT_FALSE(std::filesystem::exists(out / "landmarks"));
+  EXPECT_FALSE(std::filesystem::exists(out / "result.json"));
+  std::filesystem::remove_all(out);
+  std::filesystem::remove_all(photos);
 }
 
 }  // namespace

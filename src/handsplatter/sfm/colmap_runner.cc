@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <optional>
 
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/image.h"
@@ -205,6 +206,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   map(database, sparse, nullptr);
 
   SfmResult result;
+  std::optional<Error> broken;
   result.total = static_cast<int>(image_names.size());
   auto keep_largest = [&](const fs::path& models) {
     for (const auto& entry : fs::directory_iterator(models)) {
@@ -213,7 +215,16 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
                                     !fs::exists(entry.path() / "images.txt"))) {
         continue;
       }
-      ColmapModel model = read_colmap_model(entry.path());
+      // A model COLMAP left half written (a crash or a full disk after its last log line) is
+      // passed over for the others, and named if nothing else registered.
+      ColmapModel model;
+      try {
+        model = read_colmap_model(entry.path());
+      } catch (const Error& e) {
+        log_warning("COLMAP's model is incomplete, passed over: " + std::string(e.what()));
+        if (!broken) broken = e;
+        continue;
+      }
       if (static_cast<int>(model.images.size()) > result.registered) {
         result.registered = static_cast<int>(model.images.size());
         result.model = std::move(model);
@@ -265,6 +276,11 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     keep_largest(models);
   }
   fs::remove(features);
+  if (result.registered == 0 && broken) {
+    throw Error("COLMAP wrote no complete model (a crash or a full disk while writing?): " +
+                    broken->what_part(),
+                broken->where());
+  }
   if (result.registered == 0) {
     throw Error("COLMAP registered no images (too little texture or overlap between the photos?)",
                 colmap.log().string());

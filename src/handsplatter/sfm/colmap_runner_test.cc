@@ -210,6 +210,54 @@ TEST(ColmapRunner, AMappingThatFindsNoInitialPairGoesOnToTheRetries) {
   std::filesystem::remove_all(dir);
 }
 
+// A mapper that exits 0 but leaves its model half written (images.bin cut short, as a crash
+// or a full disk after its last log line would): that model is passed over for the retries',
+// and when no complete model is left the error says so, naming the cut file.
+TEST(ColmapRunner, AHalfWrittenModelIsPassedOverAndNamed) {
+  const auto dir = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_partial";
+  std::filesystem::remove_all(dir);
+  std::filesystem::create_directories(dir);
+  const auto real = find_executable("colmap");
+  ASSERT_TRUE(real);
+  // A COLMAP whose first `limit` mapper calls leave every model's images.bin at 10 bytes.
+  auto wrapper = [&](const std::string& name, int limit) {
+    const auto path = dir / name;
+    const auto count = dir / (name + ".count");
+    std::ofstream(path) << "#!/bin/sh\n"
+                        << "count=$(cat " << count << " 2>/dev/null || echo 0)\n"
+                        << "if [ \"$1\" = mapper ] && [ $count -lt " << limit << " ]; then\n"
+                        << "  echo $((count + 1)) > " << count << "\n"
+                        << "  " << *real << " \"$@\" || exit $?\n"
+                        << "  while [ $# -gt 0 ]; do [ \"$1\" = --output_path ] && out=$2; shift; done\n"
+                        << "  for f in \"$out\"/*/images.bin; do truncate -s 10 \"$f\"; done\n"
+                        << "  exit 0\nfi\n"
+                        << "exec " << *real << " \"$@\"\n";
+    std::filesystem::permissions(path, std::filesystem::perms::owner_all);
+    return path.string();
+  };
+  auto names = names_in(capture_dir() / "images");
+  names.resize(10);
+  ColmapOptions o;
+  o.binary = wrapper("cut_first", 1);
+  const SfmResult result = run_colmap(capture_dir() / "images", names, dir / "ws", o);
+  EXPECT_EQ(result.first_registered, 0);
+  EXPECT_GE(result.retries, 1);
+  EXPECT_GE(result.registered, 9);
+
+  ColmapOptions once;
+  once.binary = wrapper("cut_all", 1000);
+  once.retries.clear();
+  once.matcher = ColmapMatcher::kSequential;
+  try {
+    run_colmap(capture_dir() / "images", names, dir / "ws_all", once);
+    FAIL() << "a run with no complete model succeeded";
+  } catch (const Error& e) {
+    EXPECT_NE(e.what_part().find("COLMAP wrote no complete model"), std::string::npos) << e.what();
+    EXPECT_NE(e.where().find("images.bin"), std::string::npos) << e.what();
+  }
+  std::filesystem::remove_all(dir);
+}
+
 TEST(ColmapRunner, ImagesWithoutTextureRegisterNothing) {
   const auto dir = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_blank";
   std::filesystem::remove_all(dir);
