@@ -71,14 +71,16 @@ chmod 755 "$measure_tmp/readonly"
 # Killed during a stage (SIGKILL, or SIGTERM as a scheduler sends it, to the whole process group),
 # then run again: the same angles, to the byte, as a run never interrupted. With the capture's
 # own cameras: our stages are repeatable to the byte, COLMAP under load not quite (BENCHMARKS.md).
-# (Not SIGINT: a background job of a script ignores it.)
+# A script's background job starts with SIGINT ignored; python restores its default before it
+# execs the run, so that the INT case is Ctrl-C's signal, not an ignored one.
 "$bin" -q synth --out "$measure_tmp/cap" --views 16 --size 480x360 --seed 5 >/dev/null
 cameras=(--colmap "$measure_tmp/cap/truth")
 "$bin" -q measure "$measure_tmp/cap/images" "${cameras[@]}" --out "$measure_tmp/whole" >/dev/null 2>&1 \
   || { echo "FAIL: measure: the uninterrupted run"; fail=1; }
-for kill_in in landmarks:KILL masks:TERM; do
-  stage=${kill_in%%:*} signal=${kill_in##*:} ws="$measure_tmp/killed_$stage"
-  setsid "$bin" -q measure "$measure_tmp/cap/images" "${cameras[@]}" --out "$ws" >/dev/null 2>&1 &
+with_sigint=(python3 -c 'import os, signal, sys; signal.signal(signal.SIGINT, signal.SIG_DFL); os.execv(sys.argv[1], sys.argv[1:])')
+for kill_in in landmarks:KILL masks:TERM landmarks:INT; do
+  stage=${kill_in%%:*} signal=${kill_in##*:} ws="$measure_tmp/killed_${stage}_$signal"
+  setsid "${with_sigint[@]}" "$bin" -q measure "$measure_tmp/cap/images" "${cameras[@]}" --out "$ws" >/dev/null 2>&1 &
   pid=$!
   for _ in $(seq 600); do [[ -e $ws/.$stage.partial ]] && break; sleep 0.05; done
   kill "-$signal" -- "-$pid" 2>/dev/null; wait "$pid" 2>/dev/null

@@ -88,13 +88,14 @@ std::vector<StageParameters> stage_parameters(const MeasureOptions& o) {
             {"transforms", path_digest(o.transforms)},
             {"colmap", o.colmap},
             {"min_registered", o.min_registered}}},
-          {"landmarks", {{"landmarker", o.landmarker}, {"recover", o.recover}, {"recovery", o.recovery}}},
+          // The hand, when given, picks each view's hand among those the landmarker found.
+          {"landmarks",
+           {{"landmarker", o.landmarker}, {"hand", o.hand}, {"recover", o.recover}, {"recovery", o.recovery}}},
           {"masks", {{"masks", path_digest(o.masks)}, {"grabcut", o.grabcut}}},
           {"splats", {{"splat_ply", path_digest(o.splat_ply)}, {"train", o.train}, {"train_size", o.train_size}}},
           {"cloud", {{"carve", o.carve}}},
           {"results",
            {{"subject", o.subject},
-            {"hand", o.hand},
             // Which methods angles_all.csv holds; the splat stage itself does not change with it.
             {"splats", o.splats},
             {"joints", o.joints},
@@ -277,19 +278,29 @@ int recover_by_projection(RunState& s, ViewLandmarkFinder& finder, const Measure
   return recovered;
 }
 
-void stage_landmarks(RunState& s, const MeasureOptions& o) {
+void stage_landmarks(RunState& s, const std::filesystem::path& photos, const MeasureOptions& o) {
   const std::size_t n = s.joint.registered.names.size();
   const bool reused = run_stage(s, "landmarks", [&](const std::filesystem::path& dir) -> json {
     ViewLandmarkFinder finder(o.landmarker);
     s.joint.landmarks.assign(n, {});
     Progress progress("landmarks", n);
-    int detected = 0;
+    std::vector<std::vector<hands::Hand>> detections(n);
+    int with_hands = 0;
     for (std::size_t v = 0; v < n; ++v) {
-      s.joint.landmarks[v] = finder.detect(s.images[v]);
-      if (s.joint.landmarks[v].found()) ++detected;
-      progress.update(v + 1, std::to_string(detected) + " found");
+      detections[v] = finder.detect(s.images[v]);
+      if (!detections[v].empty()) ++with_hands;
+      progress.update(v + 1, std::to_string(with_hands) + " found");
     }
     progress.finish();
+    SubjectHand chosen = choose_subject_hand(detections, o.hand, s.joint.registered.names,
+                                             photos.string());
+    s.joint.landmarks = std::move(chosen.views);
+    const int detected = chosen.detected;
+    if (chosen.others > 0) {
+      log_warning(std::to_string(chosen.others) + " views found only a " +
+                  (chosen.hand == Handedness::kRight ? "left" : "right") +
+                  " hand, not the subject's: counted as missed");
+    }
     int from_neighbours = 0, from_projection = 0;
     if (o.recover) {
       from_neighbours = finder.recover_from_neighbours(s.images, s.joint.landmarks, o.recovery);
@@ -639,7 +650,7 @@ MeasureResult run_measure(const std::filesystem::path& photos, const std::filesy
   };
   timed("images", [&] { stage_images(s, photos_abs, video, options); });
   timed("poses", [&] { stage_poses(s, options); });
-  timed("landmarks", [&] { stage_landmarks(s, options); });
+  timed("landmarks", [&] { stage_landmarks(s, photos_abs, options); });
   timed("masks", [&] { stage_masks(s, options); });
   if (options.needs_cloud()) {
     timed("splats", [&] { stage_splats(s, options); });

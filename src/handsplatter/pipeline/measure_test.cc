@@ -15,6 +15,7 @@
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/image.h"
 #include "handsplatter/pipeline/measure_testing.h"
+#include "handsplatter/pipeline/view_landmarks.h"
 #include "handsplatter/synth/test_capture.h"
 
 namespace hs {
@@ -224,6 +225,27 @@ TEST(Measure, NoHandInAnyPhotoIsAClearError) {
   EXPECT_FALSE(std::filesystem::exists(out / "result.json"));
   std::filesystem::remove_all(out);
   std::filesystem::remove_all(photos);
+}
+
+// A second hand in the picture: a view with its mirror image beside it (a mirrored left hand
+// is a right hand). MediaPipe finds both; the subject's side is kept, whichever is more confident.
+TEST(Measure, ASecondHandInAViewIsPassedOver) {
+  ViewLandmarkFinder finder(hands::HandLandmarkerOptions{});
+  for (const char* name : {"view_002.png", "view_010.png", "view_020.png"}) {
+    const cv::Mat view = read_image_rgb(capture() / "images" / name);
+    cv::Mat mirrored, both;
+    cv::flip(view, mirrored, 1);
+    cv::hconcat(view, mirrored, both);
+    const std::vector<std::vector<hands::Hand>> detections = {finder.detect(both)};
+    ASSERT_EQ(detections[0].size(), 2u) << name;
+    for (const Handedness side : {Handedness::kRight, Handedness::kLeft}) {
+      const SubjectHand chosen = choose_subject_hand(detections, side, {name}, "photos");
+      ASSERT_TRUE(chosen.views[0].found()) << name;
+      // The capture's own (left) hand is in the picture's left half.
+      const float wrist_x = chosen.views[0].hand.landmarks[0].x();
+      EXPECT_EQ(wrist_x < 0.5f, side == Handedness::kLeft) << name << " wrist at " << wrist_x;
+    }
+  }
 }
 
 }  // namespace

@@ -6,6 +6,7 @@
 #include <numbers>
 
 #include "handsplatter/core/assets.h"
+#include "handsplatter/core/error.h"
 #include "handsplatter/core/parallel.h"
 
 namespace hs {
@@ -35,17 +36,55 @@ ViewLandmarkFinder::ViewLandmarkFinder(const hands::HandLandmarkerOptions& optio
       landmark_model_(nn::Model::load(asset_path(hands::landmark_model_file(options.complexity))),
                       options.threads > 0 ? options.threads : thread_count()) {}
 
-ViewLandmarks ViewLandmarkFinder::detect(const cv::Mat& rgb) {
-  ViewLandmarks result;
-  const std::vector<hands::Hand> hands = landmarker_.detect(rgb);
-  if (hands.empty()) return result;
-  // One subject, one hand: the most confident one wins.
-  const auto best = std::max_element(hands.begin(), hands.end(), [](const auto& a, const auto& b) {
-    return a.presence < b.presence;
-  });
-  result.source = LandmarkSource::kDetected;
-  result.hand = *best;
-  return result;
+std::vector<hands::Hand> ViewLandmarkFinder::detect(const cv::Mat& rgb) { return landmarker_.detect(rgb); }
+
+SubjectHand choose_subject_hand(const std::vector<std::vector<hands::Hand>>& detections,
+                                std::optional<Handedness> given,
+                                const std::vector<std::string>& names, const std::string& where) {
+  auto most_present = [](const std::vector<hands::Hand>& hands, std::optional<Handedness> side) {
+    const hands::Hand* best = nullptr;
+    for (const hands::Hand& h : hands) {
+      if (side && hands::anatomical_handedness(h.handedness) != *side) continue;
+      if (!best || h.presence > best->presence) best = &h;
+    }
+    return best;
+  };
+  SubjectHand out;
+  if (given) {
+    out.hand = *given;
+  } else {
+    double right = 0, left = 0;
+    for (const auto& hands : detections) {
+      if (const hands::Hand* h = most_present(hands, std::nullopt)) {
+        (hands::anatomical_handedness(h->handedness) == Handedness::kRight ? right : left) += h->handedness.score;
+      }
+    }
+    out.hand = right >= left ? Handedness::kRight : Handedness::kLeft;
+  }
+  out.views.resize(detections.size());
+  std::vector<std::string> other_views;
+  for (std::size_t v = 0; v < detections.size(); ++v) {
+    if (const hands::Hand* h = most_present(detections[v], out.hand)) {
+      out.views[v] = {LandmarkSource::kDetected, *h};
+      ++out.detected;
+    } else if (!detections[v].empty()) {
+      ++out.others;
+      other_views.push_back(v < names.size() ? names[v] : std::to_string(v));
+    }
+  }
+  if (out.others > 0 && 3 * out.others >= out.detected + out.others) {
+    const char* side = out.hand == Handedness::kRight ? "right" : "left";
+    const char* other = out.hand == Handedness::kRight ? "left" : "right";
+    std::string examples;
+    for (std::size_t k = 0; k < other_views.size() && k < 3; ++k) examples += (k ? ", " : "") + other_views[k];
+    if (other_views.size() > 3) examples += ", ...";
+    throw Error("the photos show two different hands: a " + std::string(other) + " hand alone in " +
+                    std::to_string(out.others) + " views (" + examples + "), a " + side +
+                    " hand in " + std::to_string(out.detected) +
+                    ": measure each hand's photos on their own",
+                where);
+  }
+  return out;
 }
 
 ViewLandmarks ViewLandmarkFinder::run_on_rect(const cv::Mat& rgb, const hands::NormalizedRect& rect,

@@ -13,12 +13,14 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include <opencv2/core.hpp>
 
 #include "handsplatter/core/describe.h"
+#include "handsplatter/goniometry/hand_model.h"
 #include "handsplatter/hands/hand.h"
 #include "handsplatter/hands/hand_landmarker.h"
 
@@ -42,12 +44,32 @@ struct RecoveryOptions {
 };
 HS_DESCRIBE(RecoveryOptions, max_neighbour_distance, min_presence)
 
+// The subject's hand in every view from what the palm detector found there. The hand is
+// `given`, else the views' vote (each view's most confident hand, weighted by its handedness
+// score). A view keeps its most confident hand of that side: a second hand in the picture (the
+// patient's other hand, a helper's) is passed over, and a view that shows only a hand of the
+// other side counts as missed (recovery may still find the subject's hand there). MediaPipe's
+// handedness agrees across the views of one hand (all 135 detections of 8 clinic-cohort
+// subjects, BENCHMARKS), so when a third or more of the views that found a hand found only the
+// other side's, the photos are of two different hands: an hs::Error naming such views
+// (`names` are the views' file names, `where` the photo folder).
+struct SubjectHand {
+  Handedness hand = Handedness::kRight;
+  std::vector<ViewLandmarks> views;
+  int detected = 0;  // views that keep a detected hand
+  int others = 0;    // views that found only the other side's hand
+};
+SubjectHand choose_subject_hand(const std::vector<std::vector<hands::Hand>>& detections,
+                                std::optional<Handedness> given,
+                                const std::vector<std::string>& names, const std::string& where);
+
 class ViewLandmarkFinder {
  public:
   explicit ViewLandmarkFinder(const hands::HandLandmarkerOptions& options);
 
-  // Palm detection + landmarks in one image; the most confident hand, or none.
-  ViewLandmarks detect(const cv::Mat& rgb);
+  // Palm detection + landmarks in one image: every hand found (at most the landmarker's
+  // max_hands), in MediaPipe's order.
+  std::vector<hands::Hand> detect(const cv::Mat& rgb);
   // The landmark model alone on `rect`; none when its presence is below the threshold.
   ViewLandmarks run_on_rect(const cv::Mat& rgb, const hands::NormalizedRect& rect,
                             LandmarkSource source, float min_presence);

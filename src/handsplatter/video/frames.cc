@@ -191,11 +191,11 @@ TakenFrames take_frames(const std::filesystem::path& video, const std::filesyste
       s.blur = region_blur(rgb, box.value_or(cv::Rect()));
       scores.push_back(s);
       times.push_back(t);
+      // OpenCV's FFmpeg reader scales every frame to the stream's first size, so a stream
+      // whose size changes part way still reads at one size.
       if (index == 0) {
         taken.width = rgb.cols;
         taken.height = rgb.rows;
-      } else if (rgb.cols != taken.width || rgb.rows != taken.height) {
-        throw Error("frame " + std::to_string(index) + " changes size", video.string());
       }
     }
     taken.total_frames = static_cast<int>(scores.size());

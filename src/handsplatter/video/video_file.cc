@@ -39,9 +39,17 @@ bool VideoReader::next(cv::Mat& rgb, double& time_s) {
     throw Error("frame " + std::to_string(index_) + " is not 8-bit colour", path_.string());
   }
   cv::cvtColor(bgr_, rgb, cv::COLOR_BGR2RGB);
-  // The frame's own timestamp (variable-rate phone videos), else its index over the rate.
+  // The frame's own timestamp (variable-rate phone videos). The decoder's last frames, flushed
+  // at the end of a stream with B-frames, come without one: they follow the previous frame by
+  // the previous gap (the nominal rate is only the average of a variable one).
   const double ms = capture_.get(cv::CAP_PROP_POS_MSEC);
-  time_s = std::isfinite(ms) && (ms > 0 || index_ == 0) ? ms / 1000.0 : index_ / fps_;
+  if (std::isfinite(ms) && (ms > 0 || index_ == 0) && (index_ == 0 || ms / 1000.0 > last_time_)) {
+    time_s = ms / 1000.0;
+  } else {
+    time_s = last_time_ + (last_gap_ > 0 ? last_gap_ : 1.0 / fps_);
+  }
+  if (index_ > 0) last_gap_ = time_s - last_time_;
+  last_time_ = time_s;
   return true;
 }
 

@@ -30,6 +30,7 @@ class VideoReader {
   double fps_ = 30;
   int rotation_ = 0;
   int index_ = -1;
+  double last_time_ = 0, last_gap_ = 0;  // of the frames returned so far
   cv::Mat bgr_;
 };
 

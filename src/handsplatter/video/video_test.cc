@@ -259,6 +259,34 @@ TEST_F(VideoFile, ABlurredVideoIsAnErrorSayingWhatToDo) {
   expect_refused(video, dir / "out", {"frames are sharp enough", "film more slowly"});
 }
 
+// A phone's variable frame rate: frames 0-2, 10-12, ... of a 30 fps source, then every frame,
+// each stored with its own timestamp (ffmpeg -fps_mode vfr). Each frame's time is its own, not
+// its index over the average rate (16 fps here).
+TEST(VideoReader, AVariableFrameRateGivesEachFrameItsOwnTime) {
+  const fs::path dir = scratch("vfr");
+  ASSERT_TRUE(find_executable("ffmpeg"));
+  const ProcessResult made = run_process(
+      {"ffmpeg", "-v", "error", "-y", "-f", "lavfi", "-i", "testsrc=size=160x120:rate=30", "-t", "3",
+       "-vf", "select='lt(mod(n\\,10)\\,3)+gt(n\\,60)'", "-fps_mode", "vfr", "-c:v", "libx264",
+       "-pix_fmt", "yuv420p", (dir / "vfr.mp4").string()},
+      dir / "ffmpeg.log");
+  ASSERT_EQ(made.exit_code, 0) << tail_of_file(dir / "ffmpeg.log", 5);
+  std::vector<int> kept;
+  for (int n = 0; n < 90; ++n) {
+    if (n % 10 < 3 || n > 60) kept.push_back(n);
+  }
+  VideoReader reader(dir / "vfr.mp4");
+  cv::Mat frame;
+  double t = 0;
+  std::size_t i = 0;
+  for (; reader.next(frame, t); ++i) {
+    ASSERT_LT(i, kept.size());
+    EXPECT_NEAR(t, kept[i] / 30.0, 1e-3) << "frame " << i;
+  }
+  EXPECT_EQ(i, kept.size());
+  fs::remove_all(dir);
+}
+
 TEST(VideoReader, RefusesWhatIsNotAVideo) {
   const fs::path dir = scratch("bad");
   std::ofstream(dir / "notes.mp4") << "not a video at all\n";
