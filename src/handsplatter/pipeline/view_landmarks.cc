@@ -78,6 +78,11 @@ SubjectHand choose_subject_hand(const std::vector<std::vector<hands::Hand>>& det
     std::string examples;
     for (std::size_t k = 0; k < other_views.size() && k < 3; ++k) examples += (k ? ", " : "") + other_views[k];
     if (other_views.size() > 3) examples += ", ...";
+    if (out.detected == 0) {
+      throw Error("the photos show a " + std::string(other) + " hand (" + std::to_string(out.others) +
+                      " views), not the " + side + " hand asked for: check which hand was photographed",
+                  where);
+    }
     throw Error("the photos show two different hands: a " + std::string(other) + " hand alone in " +
                     std::to_string(out.others) + " views (" + examples + "), a " + side +
                     " hand in " + std::to_string(out.detected) +

@@ -70,9 +70,13 @@ TEST(ChooseSubjectHand, PhotosOfTwoDifferentHandsAreRefusedNamingViews) {
     EXPECT_EQ(e.where(), "the/photos");
   }
   // A hand given as the wrong side: every view shows the other one.
-  EXPECT_THROW(choose_subject_hand(std::vector<std::vector<hands::Hand>>(5, {hand(L, 0.9f)}), R,
-                                   names(5), "p"),
-               Error);
+  try {
+    choose_subject_hand(std::vector<std::vector<hands::Hand>>(5, {hand(L, 0.9f)}), R, names(5), "p");
+    FAIL() << "a left hand was measured as the right one";
+  } catch (const Error& e) {
+    EXPECT_NE(e.what_part().find("the photos show a left hand (5 views), not the right hand asked for"),
+              std::string::npos) << e.what();
+  }
   // Under a third of the views: passed over, not refused.
   for (int v = 0; v < 12; ++v) d[v] = {hand(v < 9 ? R : L, 0.9f)};
   EXPECT_EQ(choose_subject_hand(d, std::nullopt, names(12), "p").others, 3);
