@@ -89,5 +89,22 @@ for kill_in in landmarks:KILL masks:TERM landmarks:INT; do
   cmp -s "$measure_tmp/whole/angles_all.csv" "$ws/angles_all.csv" \
     || { echo "FAIL: measure: killed in $stage and resumed, the angles differ"; diff "$measure_tmp/whole/angles.csv" "$ws/angles.csv"; fail=1; }
 done
+# Every option by its path (derived from the options' description): listed, checked, applied.
+check "measure: --list-options" 0 "$bin" measure --list-options
+grep -qx "colmap.exhaustive_up_to = 60" /tmp/hs_cli_out.$$ && grep -q "^train.lr_means = " /tmp/hs_cli_out.$$ \
+  || { echo "FAIL: measure --list-options lacks colmap.exhaustive_up_to or train.lr_means"; fail=1; }
+check "measure: --set an unknown option" 2 "$bin" measure "$measure_tmp/cap/images" --out "$measure_tmp/x" --set train.lr_mean=1
+grep -q "no option train.lr_mean (--list-options lists them): train.lr_mean=1" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: measure --set unknown option message"; cat /tmp/hs_cli_err.$$; fail=1; }
+check "measure: --set a word for a number" 2 "$bin" measure "$measure_tmp/cap/images" --out "$measure_tmp/x" --set train.iterations=many
+check "measure: --set a name an enum lacks" 2 "$bin" measure "$measure_tmp/cap/images" --out "$measure_tmp/x" --set refinement=magic
+[[ ! -e $measure_tmp/x ]] || { echo "FAIL: measure: a refused --set left an output folder"; fail=1; }
+check "measure: --set applies and re-runs only the stages after it" 0 "$bin" -q measure "$measure_tmp/cap/images" "${cameras[@]}" --out "$measure_tmp/whole" --set joints.qc.min_views=3
+python3 - "$measure_tmp/whole/result.json" <<'PY' || { echo "FAIL: measure: --set joints.qc.min_views=3 not recorded, or stages not reused"; fail=1; }
+import json, sys
+r = json.load(open(sys.argv[1]))
+assert r["options"]["joints"]["qc"]["min_views"] == 3, r["options"]["joints"]["qc"]
+assert all(r["stages_reused"][s] for s in ("images", "poses", "landmarks", "masks")), r["stages_reused"]
+PY
 check "demo: --help" 0 "$bin" demo --help
 rm -rf "$measure_tmp"

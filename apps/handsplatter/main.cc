@@ -64,6 +64,8 @@ int main(int argc, char** argv) {
     return app.exit(e);
   } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
+  } catch (const CLI::Success&) {
+    return 0;  // --list-options printed what was asked
   } catch (const CLI::ParseError& e) {
     print_error(e.what(), "command line (see `handsplatter --help`)");
     return kExitUsage;

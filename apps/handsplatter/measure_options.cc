@@ -160,6 +160,7 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
                  "Default angle definition: anatomical (signed flexion, MCP against the palm) or "
                  "paper (angle between consecutive bone vectors)")
       ->group("Angles")->check(CLI::IsMember({"anatomical", "paper"}))->capture_default_str();
+  add_settings(cmd, a.settings, [&a] { return nlohmann::json(a.options); });
 }
 
 MeasureOptions resolve_measure_options(MeasureArgs& a) {
@@ -170,15 +171,13 @@ MeasureOptions resolve_measure_options(MeasureArgs& a) {
   if (!a.transforms.empty()) o.transforms = a.transforms;
   if (!a.masks.empty()) o.masks = a.masks;
   if (!a.splat.empty()) o.splat_ply = a.splat;
-  o.colmap.matcher = a.matcher == "exhaustive"   ? ColmapMatcher::kExhaustive
-                     : a.matcher == "sequential" ? ColmapMatcher::kSequential
-                                                 : ColmapMatcher::kAuto;
-  o.landmarker.complexity =
-      a.model == "lite" ? hands::ModelComplexity::kLite : hands::ModelComplexity::kFull;
+  o.colmap.matcher = *colmap_matcher_from_name(a.matcher);
+  o.landmarker.complexity = *hands::model_complexity_from_name(a.model);
   o.recover = !a.no_recovery;
   o.triangulation = *triangulation_from_name(a.triangulation);
   o.refinement = a.no_hill_climb ? Refinement::kNone : *refinement_from_name(a.refinement);
   o.definition = *angle_definition_from_name(a.definition);
+  set_options(o, a.settings);
   o.check();
   return o;
 }

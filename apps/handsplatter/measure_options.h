@@ -4,6 +4,7 @@
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <vector>
 
 #include "handsplatter/pipeline/measure.h"
 
@@ -21,10 +22,12 @@ struct MeasureArgs {
   std::string definition = "anatomical";
   bool no_recovery = false;
   bool no_hill_climb = false;
+  std::vector<std::string> settings;  // --set PATH=VALUE, applied after the flags
 };
 
 void add_measure_options(CLI::App& cmd, MeasureArgs& args);
-// Turns the strings into the enums and optionals; hs::UsageError for bad values.
+// Turns the strings into the enums and optionals, applies the --set settings, checks the
+// result; hs::UsageError for bad values.
 MeasureOptions resolve_measure_options(MeasureArgs& args);
 
 // The default method's angles as a table on stdout.

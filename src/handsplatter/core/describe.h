@@ -8,12 +8,13 @@
 // fails to compile when the struct has a member the list lacks: a new option cannot be left
 // out of the key that decides whether a stage's old result may be reused. Use it at namespace
 // scope in the struct's own namespace. The count works for aggregates whose members are not
-// C arrays. std::optional members are null when empty.
+// C arrays. std::optional members are null when empty. Enums: HS_DESCRIBE_ENUM below.
 #pragma once
 
 #include <cstddef>
 #include <nlohmann/json.hpp>
 #include <optional>
+#include <string>
 
 namespace hs::detail {
 
@@ -39,7 +40,23 @@ constexpr std::size_t count_names(const char* list) {
   return n;
 }
 
+[[noreturn]] inline void throw_unknown_name(const nlohmann::json& j, const char* type) {
+  throw nlohmann::json::type_error::create(302, std::string("not a ") + type + ": " + j.dump(),
+                                           static_cast<const nlohmann::json*>(nullptr));
+}
+
 }  // namespace hs::detail
+
+// An enum's JSON form is its name, through the module's own name functions (`to_name(value)`
+// returning a string_view, `from_name(string_view)` an optional): readable in result.json and
+// settable by name; an unknown name is a nlohmann::json::type_error, never a silent default.
+#define HS_DESCRIBE_ENUM(Type, to_name, from_name)                                       \
+  inline void to_json(nlohmann::json& j, Type value) { j = std::string(to_name(value)); } \
+  inline void from_json(const nlohmann::json& j, Type& value) {                           \
+    const auto parsed = j.is_string() ? from_name(j.get<std::string>()) : std::nullopt;   \
+    if (!parsed) ::hs::detail::throw_unknown_name(j, #Type);                              \
+    value = *parsed;                                                                      \
+  }
 
 #define HS_DESCRIBE(Type, ...)                                                      \
   NLOHMANN_DEFINE_TYPE_NON_INTRUSIVE(Type, __VA_ARGS__)                             \

@@ -28,6 +28,7 @@ namespace hs {
 enum class AngleDefinition { kPaper, kAnatomical };
 std::string_view angle_definition_name(AngleDefinition definition);  // "paper", "anatomical"
 std::optional<AngleDefinition> angle_definition_from_name(std::string_view name);
+HS_DESCRIBE_ENUM(AngleDefinition, angle_definition_name, angle_definition_from_name)
 
 // Signed angle in degrees from proximal bone `u` to distal bone `v` about `hinge_axis`, both
 // projected onto the plane orthogonal to it (components along the axis are ignored); positive

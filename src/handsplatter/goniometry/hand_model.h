@@ -11,6 +11,8 @@
 #include <string_view>
 #include <vector>
 
+#include "handsplatter/core/describe.h"
+
 namespace hs {
 
 constexpr int kNumLandmarks = 21;
@@ -26,6 +28,7 @@ std::string_view handedness_name(Handedness hand);  // "left" / "right"
 std::optional<Finger> finger_from_name(std::string_view name);
 std::optional<Joint> joint_from_name(std::string_view name);
 std::optional<Handedness> handedness_from_name(std::string_view name);
+HS_DESCRIBE_ENUM(Handedness, handedness_name, handedness_from_name)
 
 struct JointId {
   Finger finger;

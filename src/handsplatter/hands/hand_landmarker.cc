@@ -23,6 +23,16 @@ void check_unit_interval(float value, const char* name) {
 }
 }  // namespace
 
+std::string_view model_complexity_name(ModelComplexity complexity) {
+  return complexity == ModelComplexity::kFull ? "full" : "lite";
+}
+
+std::optional<ModelComplexity> model_complexity_from_name(std::string_view name) {
+  if (name == "full") return ModelComplexity::kFull;
+  if (name == "lite") return ModelComplexity::kLite;
+  return std::nullopt;
+}
+
 std::string palm_model_file(ModelComplexity complexity) {
   return complexity == ModelComplexity::kFull ? "palm_detection_full.tflite"
                                               : "palm_detection_lite.tflite";

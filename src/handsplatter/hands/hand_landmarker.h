@@ -12,7 +12,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "handsplatter/core/describe.h"
@@ -24,6 +26,9 @@ namespace hs::hands {
 
 // The solution's model_complexity: 0 lite, 1 full.
 enum class ModelComplexity { kLite = 0, kFull = 1 };
+std::string_view model_complexity_name(ModelComplexity complexity);  // "lite", "full"
+std::optional<ModelComplexity> model_complexity_from_name(std::string_view name);
+HS_DESCRIBE_ENUM(ModelComplexity, model_complexity_name, model_complexity_from_name)
 
 // The asset file names of each complexity (PalmDetectionModelLoader, HandLandmarkModelLoader).
 std::string palm_model_file(ModelComplexity complexity);

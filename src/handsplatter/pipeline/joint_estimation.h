@@ -32,6 +32,8 @@ std::string_view refinement_name(Refinement refinement);  // "none", "hillclimb"
 const std::vector<Refinement>& all_refinements();
 std::optional<Triangulation> triangulation_from_name(std::string_view name);
 std::optional<Refinement> refinement_from_name(std::string_view name);
+HS_DESCRIBE_ENUM(Triangulation, triangulation_name, triangulation_from_name)
+HS_DESCRIBE_ENUM(Refinement, refinement_name, refinement_from_name)
 // A joint-estimation method as the bench tools name it: "triangulation+refinement" (robust+none).
 struct EstimationMethod {
   Triangulation triangulation = Triangulation::kRobust;

@@ -33,9 +33,14 @@ std::vector<json> perturbations(const json& leaf, const std::filesystem::path& s
   if (leaf.is_number_unsigned()) return {leaf.get<std::uint64_t>() + 1};
   if (leaf.is_number_integer()) return {leaf.get<std::int64_t>() + 1};
   if (leaf.is_number_float()) return {leaf.get<double>() * 1.5 + 0.25};
-  if (leaf.is_string()) return {leaf.get<std::string>() + "x"};
-  // An empty optional: a path, or an enum value.
-  return {some_file.string(), 1};
+  // A string is a name, or an enum's name: then another of the enums' names parses.
+  if (leaf.is_string()) {
+    std::vector<json> out = {leaf.get<std::string>() + "x"};
+    for (const char* name : {"exhaustive", "lite", "paper", "hillclimb", "left"}) out.push_back(name);
+    return out;
+  }
+  // An empty optional: a path, or an enum's name.
+  return {some_file.string(), "left"};
 }
 
 std::vector<bool> changed(const std::vector<StageKey>& a, const std::vector<StageKey>& b) {

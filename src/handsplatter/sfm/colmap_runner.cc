@@ -34,6 +34,25 @@ void ColmapOptions::check() const {
 
 namespace fs = std::filesystem;
 
+std::string_view colmap_matcher_name(ColmapMatcher matcher) {
+  switch (matcher) {
+    case ColmapMatcher::kAuto:
+      return "auto";
+    case ColmapMatcher::kExhaustive:
+      return "exhaustive";
+    case ColmapMatcher::kSequential:
+      return "sequential";
+  }
+  return "auto";
+}
+
+std::optional<ColmapMatcher> colmap_matcher_from_name(std::string_view name) {
+  for (ColmapMatcher m : {ColmapMatcher::kAuto, ColmapMatcher::kExhaustive, ColmapMatcher::kSequential}) {
+    if (colmap_matcher_name(m) == name) return m;
+  }
+  return std::nullopt;
+}
+
 std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours, bool wrap) {
   std::vector<std::pair<int, int>> pairs;
   for (int i = 0; i < n; ++i) {

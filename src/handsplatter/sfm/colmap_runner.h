@@ -28,6 +28,8 @@
 #pragma once
 
 #include <filesystem>
+#include <optional>
+#include <string_view>
 #include <string>
 #include <vector>
 
@@ -38,6 +40,9 @@ namespace hs {
 
 // kAuto: neighbours, every pair as a last resort; kSequential: neighbours only.
 enum class ColmapMatcher { kAuto, kExhaustive, kSequential };
+std::string_view colmap_matcher_name(ColmapMatcher matcher);  // "auto", "exhaustive", "sequential"
+std::optional<ColmapMatcher> colmap_matcher_from_name(std::string_view name);
+HS_DESCRIBE_ENUM(ColmapMatcher, colmap_matcher_name, colmap_matcher_from_name)
 
 // One looser mapping: Mapper.abs_pose_min_num_inliers and abs_pose_min_inlier_ratio (COLMAP's
 // defaults 30 and 0.25).
