@@ -1,5 +1,5 @@
 // bench_camera_sensitivity OUT WORKSPACE... [--trials N] [--rotation-deg S] [--centre-share F]
-//                                          [--methods T+R,...] [--seed K]
+//                                          [--methods T+R,...] [--seed K] [--set PATH=VALUE]...
 //
 // How far the angles move when the cameras move as little as COLMAP's run-to-run changes do
 // (issue 14 part 4: after a similarity, about 0.3% of the arc's radius and 0.2-0.4 degrees).
@@ -25,6 +25,7 @@
 
 #include "bench_main.h"
 #include "handsplatter/core/error.h"
+#include "handsplatter/core/settings.h"
 #include "handsplatter/core/numeric.h"
 #include "handsplatter/pipeline/angle_rows.h"
 #include "handsplatter/pipeline/joint_inputs.h"
@@ -55,6 +56,7 @@ int run(int argc, char** argv) {
   double rotation_deg = 0.3, centre_share = 0.003;
   std::uint64_t seed = 1;
   std::vector<std::filesystem::path> workspaces;
+  std::vector<std::string> settings;  // --set PATH=VALUE on JointEstimationOptions
   std::filesystem::path out;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto value = [&]() -> const std::string& {
@@ -65,6 +67,7 @@ int run(int argc, char** argv) {
     else if (args[i] == "--rotation-deg") rotation_deg = std::stod(value());
     else if (args[i] == "--centre-share") centre_share = std::stod(value());
     else if (args[i] == "--seed") seed = std::stoull(value());
+    else if (args[i] == "--set") settings.push_back(value());
     else if (args[i] == "--methods") {
       methods.clear();
       std::stringstream list(value());
@@ -74,11 +77,12 @@ int run(int argc, char** argv) {
   }
   if (out.empty() || workspaces.empty() || trials < 2) {
     std::fprintf(stderr, "usage: bench_camera_sensitivity OUT WORKSPACE... [--trials N>=2] [--rotation-deg S] "
-                         "[--centre-share F] [--methods T+R,...] [--seed K]\n");
+                         "[--centre-share F] [--methods T+R,...] [--seed K] [--set PATH=VALUE]...\n");
     return 2;
   }
   std::filesystem::create_directories(out);
-  const hs::JointEstimationOptions options;
+  hs::JointEstimationOptions options;
+  hs::set_options(options, settings);
   // subject, method, joint -> spread
   std::map<std::tuple<std::string, std::string, std::string>, Spread> spreads;
   std::mt19937_64 rng(seed);

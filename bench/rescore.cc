@@ -1,5 +1,6 @@
 // bench_rescore OUT WORKSPACE... [--methods T+R,...] [--no-offsets] [--loss-sigmas K]
-//                                [--max-interval DEG]
+//                                [--max-interval DEG] [--set PATH=VALUE]...
+// (--set: any member of JointEstimationOptions by its path, e.g. robust.inlier_threshold_px=8)
 //
 // Re-runs only the joints and angles of finished `measure` workspaces with this build's code,
 // per method (triangulation+refinement, each under both angle definitions), without writing
@@ -20,6 +21,7 @@
 #include "bench_main.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/numeric.h"
+#include "handsplatter/core/settings.h"
 #include "handsplatter/pipeline/angle_rows.h"
 #include "handsplatter/pipeline/joint_inputs.h"
 
@@ -42,6 +44,7 @@ int run(int argc, char** argv) {
   std::vector<hs::EstimationMethod> methods = parse_methods("robust+none,robust+handfit");
   hs::JointEstimationOptions options;
   std::vector<std::filesystem::path> workspaces;
+  std::vector<std::string> settings;  // --set PATH=VALUE on JointEstimationOptions, after the rest
   std::filesystem::path out;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto value = [&]() -> const std::string& {
@@ -58,14 +61,16 @@ int run(int argc, char** argv) {
     else if (args[i] == "--outline-points") options.handfit.outline_points_per_view = std::stoi(value());
     else if (args[i] == "--loss-sigmas") options.handfit.loss_scale_sigmas = std::stod(value());
     else if (args[i] == "--max-interval") options.handfit.max_interval_deg = std::stod(value());
+    else if (args[i] == "--set") settings.push_back(value());
     else if (out.empty()) out = args[i];
     else workspaces.push_back(args[i]);
   }
   if (out.empty() || workspaces.empty()) {
     std::fprintf(stderr, "usage: bench_rescore OUT WORKSPACE... [--methods T+R,...] [--no-offsets] [--masks] [--cloud] "
-                         "[--loss-sigmas K] [--max-interval DEG]\n");
+                         "[--loss-sigmas K] [--max-interval DEG] [--set PATH=VALUE]...\n");
     return 2;
   }
+  hs::set_options(options, settings);
   std::filesystem::create_directories(out);
   std::map<std::string, std::vector<hs::MeasuredAngle>> tables;
   std::ostringstream timing, fits;

@@ -94,7 +94,7 @@ check "measure: --list-options" 0 "$bin" measure --list-options
 grep -qx "colmap.exhaustive_up_to = 60" /tmp/hs_cli_out.$$ && grep -q "^train.lr_means = " /tmp/hs_cli_out.$$ \
   || { echo "FAIL: measure --list-options lacks colmap.exhaustive_up_to or train.lr_means"; fail=1; }
 check "measure: --set an unknown option" 2 "$bin" measure "$measure_tmp/cap/images" --out "$measure_tmp/x" --set train.lr_mean=1
-grep -q "no option train.lr_mean (--list-options lists them): train.lr_mean=1" /tmp/hs_cli_err.$$ \
+grep -q "no option train.lr_mean: train.lr_mean=1" /tmp/hs_cli_err.$$ \
   || { echo "FAIL: measure --set unknown option message"; cat /tmp/hs_cli_err.$$; fail=1; }
 check "measure: --set a word for a number" 2 "$bin" measure "$measure_tmp/cap/images" --out "$measure_tmp/x" --set train.iterations=many
 check "measure: --set a name an enum lacks" 2 "$bin" measure "$measure_tmp/cap/images" --out "$measure_tmp/x" --set refinement=magic

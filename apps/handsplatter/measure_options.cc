@@ -4,6 +4,7 @@
 
 #include "handsplatter/core/error.h"
 #include "flags.h"
+#include "handsplatter/core/settings.h"
 
 namespace hs::cli {
 
