@@ -72,7 +72,8 @@ SubjectHand choose_subject_hand(const std::vector<std::vector<hands::Hand>>& det
       other_views.push_back(v < names.size() ? names[v] : std::to_string(v));
     }
   }
-  if (out.others > 0 && 3 * out.others >= out.detected + out.others) {
+  // At least three such views: one or two may be MediaPipe mislabelling a hand it barely sees.
+  if (out.others >= 3 && 3 * out.others >= out.detected + out.others) {
     const char* side = out.hand == Handedness::kRight ? "right" : "left";
     const char* other = out.hand == Handedness::kRight ? "left" : "right";
     std::string examples;

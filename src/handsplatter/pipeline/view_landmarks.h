@@ -50,9 +50,9 @@ HS_DESCRIBE(RecoveryOptions, max_neighbour_distance, min_presence)
 // patient's other hand, a helper's) is passed over, and a view that shows only a hand of the
 // other side counts as missed (recovery may still find the subject's hand there). MediaPipe's
 // handedness agrees across the views of one hand (all 135 detections of 8 clinic-cohort
-// subjects, BENCHMARKS), so when a third or more of the views that found a hand found only the
-// other side's, the photos are of two different hands: an hs::Error naming such views
-// (`names` are the views' file names, `where` the photo folder).
+// subjects, docs/ROBUSTNESS.md), so when three or more views, and a third or more of those that
+// found a hand, found only the other side's, the photos are of two different hands: an
+// hs::Error naming such views (`names` are the views' file names, `where` the photo folder).
 struct SubjectHand {
   Handedness hand = Handedness::kRight;
   std::vector<ViewLandmarks> views;

@@ -77,6 +77,8 @@ TEST(ChooseSubjectHand, PhotosOfTwoDifferentHandsAreRefusedNamingViews) {
     EXPECT_NE(e.what_part().find("the photos show a left hand (5 views), not the right hand asked for"),
               std::string::npos) << e.what();
   }
+  // Two of three views the other side's (a fist MediaPipe barely sees): under three, passed over.
+  EXPECT_EQ(choose_subject_hand({{hand(R, 0.9f)}, {hand(L, 0.6f)}, {hand(L, 0.6f)}}, R, names(3), "p").others, 2);
   // Under a third of the views: passed over, not refused.
   for (int v = 0; v < 12; ++v) d[v] = {hand(v < 9 ? R : L, 0.9f)};
   EXPECT_EQ(choose_subject_hand(d, std::nullopt, names(12), "p").others, 3);
