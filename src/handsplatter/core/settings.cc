@@ -50,7 +50,7 @@ json apply_settings(json j, const std::vector<std::string>& settings) {
     }
     const json::json_pointer at(pointer);
     if (!j.contains(at)) {
-      throw UsageError("no option " + path + "", setting);
+      throw UsageError("no option " + path, setting);
     }
     json value = json::parse(text, nullptr, false);
     if (value.is_discarded()) value = text;  // a bare word: a string

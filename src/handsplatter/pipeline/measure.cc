@@ -512,14 +512,7 @@ ReportCloud report_cloud(const RunState& s) {
 
 // ---- joints and results -------------------------------------------------------------------
 Handedness decide_handedness(const RunState& s, const MeasureOptions& o) {
-  if (o.hand) return *o.hand;
-  double right = 0, left = 0;
-  for (const auto& l : s.joint.landmarks) {
-    if (!l.found()) continue;
-    (hands::anatomical_handedness(l.hand.handedness) == Handedness::kRight ? right : left) +=
-        l.hand.handedness.score;
-  }
-  return right >= left ? Handedness::kRight : Handedness::kLeft;
+  return o.hand ? *o.hand : voted_handedness(s.joint.landmarks);
 }
 
 // The photo folder's name, or its parent's when it is called "images" (SUBJECT/images, the

@@ -38,6 +38,15 @@ ViewLandmarkFinder::ViewLandmarkFinder(const hands::HandLandmarkerOptions& optio
 
 std::vector<hands::Hand> ViewLandmarkFinder::detect(const cv::Mat& rgb) { return landmarker_.detect(rgb); }
 
+Handedness voted_handedness(const std::vector<ViewLandmarks>& views) {
+  double right = 0, left = 0;
+  for (const auto& l : views) {
+    if (!l.found()) continue;
+    (hands::anatomical_handedness(l.hand.handedness) == Handedness::kRight ? right : left) += l.hand.handedness.score;
+  }
+  return right >= left ? Handedness::kRight : Handedness::kLeft;
+}
+
 SubjectHand choose_subject_hand(const std::vector<std::vector<hands::Hand>>& detections,
                                 std::optional<Handedness> given,
                                 const std::vector<std::string>& names, const std::string& where) {
@@ -53,13 +62,11 @@ SubjectHand choose_subject_hand(const std::vector<std::vector<hands::Hand>>& det
   if (given) {
     out.hand = *given;
   } else {
-    double right = 0, left = 0;
-    for (const auto& hands : detections) {
-      if (const hands::Hand* h = most_present(hands, std::nullopt)) {
-        (hands::anatomical_handedness(h->handedness) == Handedness::kRight ? right : left) += h->handedness.score;
-      }
+    std::vector<ViewLandmarks> best(detections.size());
+    for (std::size_t v = 0; v < detections.size(); ++v) {
+      if (const hands::Hand* h = most_present(detections[v], std::nullopt)) best[v] = {LandmarkSource::kDetected, *h};
     }
-    out.hand = right >= left ? Handedness::kRight : Handedness::kLeft;
+    out.hand = voted_handedness(best);
   }
   out.views.resize(detections.size());
   std::vector<std::string> other_views;

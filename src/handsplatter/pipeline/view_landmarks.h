@@ -53,6 +53,9 @@ HS_DESCRIBE(RecoveryOptions, max_neighbour_distance, min_presence)
 // subjects, docs/ROBUSTNESS.md), so when three or more views, and a third or more of those that
 // found a hand, found only the other side's, the photos are of two different hands: an
 // hs::Error naming such views (`names` are the views' file names, `where` the photo folder).
+// The side the found views vote for, each weighted by its handedness score (a tie: right).
+Handedness voted_handedness(const std::vector<ViewLandmarks>& views);
+
 struct SubjectHand {
   Handedness hand = Handedness::kRight;
   std::vector<ViewLandmarks> views;
