@@ -18,7 +18,7 @@ struct MeasureArgs {
   std::string matcher = "auto";
   std::string model = "full";
   std::string triangulation = "robust";
-  std::string refinement = "none";
+  std::string refinement = "handfit";
   std::string definition = "anatomical";
   bool no_recovery = false;
   bool no_hill_climb = false;

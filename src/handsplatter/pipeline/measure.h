@@ -68,7 +68,10 @@ struct MeasureOptions {
   CarveOptions carve;
   JointEstimationOptions joints;
   Triangulation triangulation = Triangulation::kRobust;
-  Refinement refinement = Refinement::kNone;
+  // The hand fit: one hand of rigid bones fitted to every view at once is nearer the truth than
+  // the independently triangulated points and far less moved by small camera changes
+  // (BENCHMARKS.md, accuracy and camera sensitivity), and each angle comes with its interval.
+  Refinement refinement = Refinement::kHandFit;
   AngleDefinition definition = AngleDefinition::kAnatomical;
 
   void check() const;
