@@ -17,6 +17,12 @@ set(HS_ONLY_MODULES "" CACHE STRING "Build only these modules (e.g. core;io), wi
 option(HS_FUZZ_BUILD "The clang AddressSanitizer + UBSan tree: the libFuzzer targets (ctest label fuzz) and the unit tests but the integration ones (label sanitize)" OFF)
 option(HS_TSAN_BUILD "The clang ThreadSanitizer tree: the tests of the parallel parts (ctest label tsan)" OFF)
 
+# Several sources of a target compiled as one: Eigen's, OpenCV's and Ceres' headers are parsed
+# once a batch instead of once a file, which is most of a clean build's time (BENCHMARKS.md, the
+# test suite). Names private to a file must then be unique within its target.
+option(HS_UNITY_BUILD "Unity build (batches of sources per target)" ON)
+set(CMAKE_UNITY_BUILD ${HS_UNITY_BUILD})
+
 find_program(HS_CCACHE ccache)
 if(HS_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${HS_CCACHE})
@@ -47,6 +53,8 @@ if(HS_BUILD_BENCH AND NOT HS_FUZZ_BUILD AND NOT HS_TSAN_BUILD)
 endif()
 
 if(HS_FUZZ_BUILD OR HS_TSAN_BUILD)
+  # Reports need file and line, not variables: line tables alone (after the build type's -g)
+  # make the objects about five times smaller and the heaviest files compile a fifth faster.
   if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
     message(FATAL_ERROR "HS_FUZZ_BUILD and HS_TSAN_BUILD need clang (configure with -DCMAKE_CXX_COMPILER=clang++)")
   endif()
@@ -58,13 +66,13 @@ if(HS_FUZZ_BUILD)
   # Coverage and sanitizers on every library a fuzzer or test links, so findings point into our
   # code. Any UB report fails the run (no recovery).
   add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all
-    -fno-omit-frame-pointer -g)
+    -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=address,undefined)
   add_custom_target(hs_fuzzers)
   add_custom_target(hs_sanitized_tests)
 endif()
 if(HS_TSAN_BUILD)
-  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -g)
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer -gline-tables-only)
   add_link_options(-fsanitize=thread)
   add_custom_target(hs_tsan_tests)
 endif()

@@ -1,6 +1,6 @@
 // `handsplatter demo`: the whole method on a synthetic hand whose angles are known exactly.
 // A rest-pose capture is rendered, `measure` runs on its images alone (no truth is used), and
-// the measured angles are printed beside the true ones.
+// the measured angles and their intervals are printed beside the true ones.
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
@@ -30,32 +30,44 @@ struct DemoArgs {
   MeasureArgs measure;
 };
 
-void print_comparison(const std::filesystem::path& truth_csv, const std::filesystem::path& measured_csv) {
-  stats::AngleTable truth = stats::read_angle_table(truth_csv);
-  stats::AngleTable measured = stats::read_angle_table(measured_csv);
-  // The demo compares angles, not MediaPipe's handedness vote: match without the hand column.
-  truth.has_hand = measured.has_hand = false;
-  for (auto* table : {&truth, &measured}) {
-    for (auto& row : table->rows) row.key.hand.clear();
-  }
-  const stats::Matching m = stats::match_tables(truth, measured);
-  std::printf("\n%-8s %-5s %9s %9s %8s\n", "finger", "joint", "measured", "true", "error");
-  double sum_abs = 0, sum = 0;
-  for (const auto& p : m.pairs) {
-    std::printf("%-8s %-5s %9.1f %9.1f %+8.1f\n", p.key.finger.c_str(), p.key.joint.c_str(),
-                p.measured, p.reference, p.difference());
-    sum_abs += std::abs(p.difference());
-    sum += p.difference();
-  }
-  for (const auto& e : m.excluded) {
-    if (e.side == stats::Side::kMeasured) {
-      std::printf("%-8s %-5s %9s   (excluded by QC: see angles.csv)\n", e.row.key.finger.c_str(),
-                  e.row.key.joint.c_str(), "-");
+// The default method's angles beside the truth, each with its interval and whether the true
+// angle lies inside it; a joint left out shows its interval and the truth it would have missed.
+void print_comparison(const std::filesystem::path& truth_csv, const MeasureResult& result) {
+  const stats::AngleTable truth = stats::read_angle_table(truth_csv);
+  auto true_angle = [&](const ResultAngle& a) -> std::optional<double> {
+    for (const auto& row : truth.rows) {
+      if (row.key.finger == a.finger && row.key.joint == a.joint) return row.angle_deg;
     }
+    return std::nullopt;
+  };
+  std::printf("\n%-8s %-5s %9s %16s %7s %7s  %s\n", "finger", "joint", "measured", "95% interval",
+              "true", "error", "true angle inside the interval");
+  int measured = 0, inside = 0;
+  double sum_abs = 0, sum = 0;
+  for (const ResultAngle& a : result.angles) {
+    const auto reference = true_angle(a);
+    if (!reference) continue;
+    char angle[16] = "-", interval[40] = "-", error[16] = "-";
+    const bool has_interval = a.ci95_low && a.ci95_high;
+    const bool covered = has_interval && *a.ci95_low <= *reference && *reference <= *a.ci95_high;
+    if (has_interval) std::snprintf(interval, sizeof interval, "%.1f to %.1f", *a.ci95_low, *a.ci95_high);
+    if (a.angle_deg) {
+      std::snprintf(angle, sizeof angle, "%.1f", *a.angle_deg);
+      std::snprintf(error, sizeof error, "%+.1f", *a.angle_deg - *reference);
+      ++measured;
+      inside += covered;
+      sum_abs += std::abs(*a.angle_deg - *reference);
+      sum += *a.angle_deg - *reference;
+    }
+    const char* verdict = !has_interval ? "" : covered ? "yes" : "no";
+    const std::string why = a.angle_deg ? "" : " (left out: " + a.qc + ")";
+    std::printf("%-8s %-5s %9s %16s %7.1f %7s  %s%s\n", a.finger.c_str(), a.joint.c_str(), angle,
+                interval, *reference, error, verdict, why.c_str());
   }
-  if (!m.pairs.empty()) {
-    std::printf("\n%zu joints measured: mean absolute error %.1f deg, bias %+.1f deg\n",
-                m.pairs.size(), sum_abs / m.pairs.size(), sum / m.pairs.size());
+  if (measured > 0) {
+    std::printf("\n%d of %zu joints measured: mean absolute error %.1f deg, bias %+.1f deg; the true "
+                "angle inside the interval for %d of them\n",
+                measured, result.angles.size(), sum_abs / measured, sum / measured, inside);
   }
 }
 
@@ -105,8 +117,7 @@ void register_demo(CLI::App& app) {
     options.train.iterations = args->iterations;
     const auto measure_dir = out / "measure";
     const MeasureResult result = run_measure(capture_dir / "images", measure_dir, options);
-    print_angle_table(result);
-    print_comparison(capture_dir / "truth" / "angles.csv", measure_dir / "angles.csv");
+    print_comparison(capture_dir / "truth" / "angles.csv", result);
     log_info("demo: the measurement is in " + measure_dir.string() + " (open " +
              (measure_dir / "report.html").string() + " in a browser), the truth in " +
              (capture_dir / "truth").string());

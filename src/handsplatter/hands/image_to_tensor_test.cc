@@ -12,7 +12,6 @@
 namespace hs::hands {
 namespace {
 
-constexpr float kPi = std::numbers::pi_v<float>;
 
 cv::Mat random_image(int width, int height, unsigned seed) {
   cv::Mat image(height, width, CV_8UC3);
@@ -63,7 +62,7 @@ TEST(CropToTensor, QuarterTurnPermutesPixels) {
   const cv::Mat image = random_image(8, 8, 2);
   std::vector<float> t(8 * 8 * 3);
   RotatedRect roi = whole_image_roi(8, 8);
-  roi.rotation = kPi / 2;
+  roi.rotation = std::numbers::pi_v<float> / 2;
   crop_to_tensor(image, roi, 8, 8, BorderMode::kReplicate, t);
   // Output (i, j) samples the image at rect-local (i - 3.5, j - 3.5) turned clockwise by 90
   // degrees: image x = 7 - j, image y = i.

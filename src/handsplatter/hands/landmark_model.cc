@@ -8,7 +8,7 @@
 namespace hs::hands {
 
 namespace {
-constexpr std::size_t kInputValues = std::size_t{kLandmarkInputSize} * kLandmarkInputSize * 3;
+constexpr std::size_t kLandmarkInputValues = std::size_t{kLandmarkInputSize} * kLandmarkInputSize * 3;
 constexpr std::size_t kLandmarkValues = 3 * kNumLandmarks;
 // hand_landmark_cpu.pbtxt's SplitTensorVectorCalculator: outputs in the model's order.
 constexpr int kScreenOutput = 0;
@@ -26,7 +26,7 @@ LandmarkModel::LandmarkModel(const nn::Model& model, int threads)
                     std::to_string(interpreter_.output_count()),
                 model_name_);
   }
-  expect_elements(interpreter_.input(0), kInputValues, model_name_, "input image");
+  expect_elements(interpreter_.input(0), kLandmarkInputValues, model_name_, "input image");
   expect_elements(interpreter_.output(kScreenOutput), kLandmarkValues, model_name_,
                   "screen landmarks");
   expect_elements(interpreter_.output(kPresenceOutput), 1, model_name_, "hand presence");

@@ -7,7 +7,7 @@
 namespace hs::hands {
 
 namespace {
-constexpr std::size_t kInputValues = std::size_t{kPalmInputSize} * kPalmInputSize * 3;
+constexpr std::size_t kPalmInputValues = std::size_t{kPalmInputSize} * kPalmInputSize * 3;
 }  // namespace
 
 PalmDetector::PalmDetector(const nn::Model& model, int threads)
@@ -19,7 +19,7 @@ PalmDetector::PalmDetector(const nn::Model& model, int threads)
                     std::to_string(interpreter_.output_count()),
                 model_name_);
   }
-  expect_elements(interpreter_.input(0), kInputValues, model_name_, "input image");
+  expect_elements(interpreter_.input(0), kPalmInputValues, model_name_, "input image");
   // TensorsToDetectionsCalculator's default tensor order: boxes first, then scores.
   expect_elements(interpreter_.output(0), std::size_t{kPalmNumBoxes} * kPalmValuesPerBox,
                   model_name_, "palm boxes");

@@ -35,7 +35,6 @@ PlyType parse_type(Tokens& tokens) {
   return *type;
 }
 
-bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
 
 }  // namespace
 

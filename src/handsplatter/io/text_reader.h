@@ -14,6 +14,9 @@
 
 namespace hs::io_detail {
 
+// C's isspace in the "C" locale, without the locale.
+inline bool is_blank(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\n' || c == '\v' || c == '\f'; }
+
 class LineReader {
  public:
   LineReader(std::string_view data, std::string name) : data_(data), name_(std::move(name)) {}

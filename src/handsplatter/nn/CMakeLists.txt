@@ -5,6 +5,10 @@ hs_library(nn
     ops/max_pool_2d.cc ops/mean.cc ops/pad.cc ops/prelu.cc ops/registry.cc ops/reshape.cc
     ops/resize_bilinear.cc ops/window.cc
   DEPS hs::core Eigen3::Eigen)
+# Each op keeps its prepare() and eval() in its own file's anonymous namespace (the registry
+# takes them by address): the ops stay out of the unity build's batches.
+file(GLOB hs_nn_ops CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/ops/*.cc)
+set_source_files_properties(${hs_nn_ops} PROPERTIES SKIP_UNITY_BUILD_INCLUSION ON)
 
 # Test helpers: an in-memory .tflite writer and naive reference ops (also used by the fuzzer's corpus).
 hs_library(nn_testing

@@ -15,7 +15,7 @@ AngleTable parse(const std::string& text, const std::string& name = "t.csv") {
   return read_angle_table(in, name);
 }
 
-std::string error_of(const std::string& text) {
+std::string table_error_of(const std::string& text) {
   try {
     parse(text);
   } catch (const Error& e) {
@@ -45,21 +45,21 @@ TEST(AngleTable, ColumnsInAnyOrderExtraColumnsAndExclusions) {
 }
 
 TEST(AngleTable, MalformedInputNamesFileAndLine) {
-  EXPECT_EQ(error_of("subject,finger,angle_deg\ns1,index,3\n"),
+  EXPECT_EQ(table_error_of("subject,finger,angle_deg\ns1,index,3\n"),
             "missing column 'joint' (the header needs subject, finger, joint, angle_deg; hand is "
             "optional): t.csv line 1");
-  EXPECT_EQ(error_of("subject,finger,joint,angle_deg\ns1,index,PIP,12..5\n"),
+  EXPECT_EQ(table_error_of("subject,finger,joint,angle_deg\ns1,index,PIP,12..5\n"),
             "angle_deg '12..5' is not a number (leave it empty to exclude the row): t.csv line 2");
-  EXPECT_EQ(error_of("subject,finger,joint,angle_deg\ns1,index,PIP,1\ns1,index,PIP\n"),
+  EXPECT_EQ(table_error_of("subject,finger,joint,angle_deg\ns1,index,PIP,1\ns1,index,PIP\n"),
             "row has 3 fields, the header 4: t.csv line 3");
-  EXPECT_NE(error_of("subject,finger,joint,angle_deg\ns1,index,PIP,400\n").find("outside"),
+  EXPECT_NE(table_error_of("subject,finger,joint,angle_deg\ns1,index,PIP,400\n").find("outside"),
             std::string::npos);
-  EXPECT_NE(error_of("subject,finger,joint,angle_deg\ns1,index,PIP,nan\n").find("line 2"),
+  EXPECT_NE(table_error_of("subject,finger,joint,angle_deg\ns1,index,PIP,nan\n").find("line 2"),
             std::string::npos);
-  EXPECT_NE(error_of("subject,finger,joint,angle_deg\n,index,PIP,1\n").find("empty subject"),
+  EXPECT_NE(table_error_of("subject,finger,joint,angle_deg\n,index,PIP,1\n").find("empty subject"),
             std::string::npos);
-  EXPECT_NE(error_of("subject,finger,joint,joint,angle_deg\n").find("twice"), std::string::npos);
-  EXPECT_EQ(error_of(""), "empty file (expected a header row): t.csv");
+  EXPECT_NE(table_error_of("subject,finger,joint,joint,angle_deg\n").find("twice"), std::string::npos);
+  EXPECT_EQ(table_error_of(""), "empty file (expected a header row): t.csv");
 }
 
 TEST(AngleTable, MatchingReportsUnmatchedAndExcludedRows) {

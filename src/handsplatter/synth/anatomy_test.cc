@@ -15,7 +15,7 @@
 namespace hs {
 namespace {
 
-HandAsset load(Handedness hand) {
+HandAsset load_asset(Handedness hand) {
   return load_hand_asset(asset_path(hand == Handedness::kLeft ? "left.glb" : "right.glb"), hand);
 }
 
@@ -83,7 +83,7 @@ int crossing_edges(const std::vector<Eigen::Vector3d>& vertices,
 }
 
 TEST(Anatomy, DefaultIsTheRig) {
-  const HandAsset asset = load(Handedness::kLeft);
+  const HandAsset asset = load_asset(Handedness::kLeft);
   const HandRig rig(asset, SubjectShape{});
   EXPECT_TRUE(HandAnatomy{}.is_identity());
   HandAnatomy almost;
@@ -95,7 +95,7 @@ TEST(Anatomy, DefaultIsTheRig) {
 }
 
 TEST(Anatomy, PalmWidthAndGirthScaleWhatTheySay) {
-  const HandAsset asset = load(Handedness::kRight);
+  const HandAsset asset = load_asset(Handedness::kRight);
   const HandRig plain(asset, SubjectShape{});
   SubjectShape shape;
   shape.anatomy.palm_width = 1.1;
@@ -134,7 +134,7 @@ TEST(Anatomy, RandomHandsKeepTheirSkinWhole) {
   // fingers press into each other and the palm (skinning knows no contact), so a few more
   // crossings are allowed there.
   for (Handedness hand : {Handedness::kLeft, Handedness::kRight}) {
-    const HandAsset asset = load(hand);
+    const HandAsset asset = load_asset(hand);
     const HandRig plain(asset, SubjectShape{});
     const std::array<std::string, 3> poses = {"extended", "rest", "fist"};
     std::array<int, 3> baseline_n{};

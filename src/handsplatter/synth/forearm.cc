@@ -2,11 +2,11 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace hs {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr int kAround = 64;
 constexpr int kRings = 40;
 // Where the section reaches the skin's size, and how much smaller it starts (inside the hand).
@@ -14,7 +14,6 @@ constexpr double kBlendMm = 20.0;
 constexpr double kInset = 0.92;
 constexpr double kElbowGrowth = 0.2;
 constexpr double kSettleMm = 80.0;    // distance over which the forearm settles on the table
-constexpr double kTableGapMm = 0.1;
 // A sleeve stands off the skin (cloth over a forearm) and ends in a cuff a little wider still.
 constexpr double kSleeveLoose = 1.18;
 constexpr double kCuffMm = 6.0;
@@ -53,7 +52,7 @@ void append_forearm(HandScene& scene, double length_mm, double sleeve_from_mm) {
       const double bottom = z_min * std::max(0.0, 1.0 - s / kSettleMm) + kTableGapMm;
       const double cz = bottom + hz;
       for (int k = 0; k < kAround; ++k) {
-        const double phi = 2.0 * kPi * k / kAround;
+        const double phi = 2.0 * std::numbers::pi * k / kAround;
         const Eigen::Vector3d p(wrist.x() - s, centre_y + hy * std::cos(phi), cz + hz * std::sin(phi));
         vertices.push_back(p.cast<float>());
         if (with_bind) scene.bind_positions.push_back((rig_from_world * p).cast<float>());

@@ -11,6 +11,10 @@
 
 namespace hs {
 
+// Lift of the lowest skin point (and the forearm's resting border) above the table: a tenth of
+// a millimetre keeps the contact shadow without the two surfaces fighting for the same pixels.
+inline constexpr double kTableGapMm = 0.1;
+
 // Appends the tube to scene.vertices / faces / bind_positions (bind positions through
 // world_from_rig, so the skin material sees a forearm continuing the palm's sides).
 // With `sleeve_from_mm` >= 0, a looser tube over it from that far proximal of the wrist node to

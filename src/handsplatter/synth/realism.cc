@@ -1,6 +1,7 @@
 #include "handsplatter/synth/realism.h"
 
 #include <cmath>
+#include <numbers>
 #include <random>
 #include <sstream>
 
@@ -10,7 +11,6 @@
 namespace hs {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 // A phone's sensor and lens as its EXIF names them; the focal range is the capture's.
 struct PhoneModel {
@@ -147,7 +147,7 @@ CaptureConditions draw_capture_conditions(const Realism& realism, const ArcOptio
     }
     if (chance(setting_rng, 0.5)) {
       // Daylight from a window to one side: a large, low, bluish source, a brighter sky.
-      const double azimuth = uniform(setting_rng, 0, 2 * kPi);
+      const double azimuth = uniform(setting_rng, 0, 2 * std::numbers::pi);
       c.setting.lighting = "window";
       c.setting.light.position = Eigen::Vector3d(900 * std::cos(azimuth), 900 * std::sin(azimuth),
                                                  uniform(setting_rng, 300, 600));

@@ -21,7 +21,7 @@ namespace {
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-fs::path scratch(const std::string& name) {
+fs::path realism_scratch(const std::string& name) {
   const fs::path p = fs::temp_directory_path() / ("hs_realism_test_" + std::to_string(::getpid())) / name;
   fs::remove_all(p);
   fs::create_directories(p.parent_path());
@@ -144,7 +144,7 @@ TEST(PhoneJpeg, StoresThePixelsTurnedAndTagsHowToTurnThemBack) {
   cv::Mat rgb(60, 80, CV_8UC3, cv::Scalar(40, 90, 160));
   cv::rectangle(rgb, cv::Rect(0, 0, 20, 10), cv::Scalar(250, 250, 250), cv::FILLED);
   for (int tag : {1, 3, 6, 8}) {
-    const fs::path path = scratch("photo_" + std::to_string(tag) + ".jpg");
+    const fs::path path = realism_scratch("photo_" + std::to_string(tag) + ".jpg");
     write_phone_jpeg(path, rgb, 95, {"Google", "Pixel 7", 4.64, 26, tag});
     auto image = Exiv2::ImageFactory::open(path.string());
     image->readMetadata();
@@ -161,7 +161,7 @@ TEST(PhoneJpeg, StoresThePixelsTurnedAndTagsHowToTurnThemBack) {
     EXPECT_LT(cv::mean(diff)[0], 4.0) << tag;
     EXPECT_GT(shown.at<cv::Vec3b>(3, 5)[0], 200) << tag;
   }
-  EXPECT_THROW(write_phone_jpeg(scratch("bad.jpg"), rgb, 90, {"a", "b", 1, 1, 5}), Error);
+  EXPECT_THROW(write_phone_jpeg(realism_scratch("bad.jpg"), rgb, 90, {"a", "b", 1, 1, 5}), Error);
 }
 
 CaptureOptions clinic_capture() {
@@ -180,7 +180,7 @@ CaptureOptions clinic_capture() {
 }
 
 TEST(ClinicCapture, IsAPhonesPhotosOfALiveHandWithEveryViewsOwnTruth) {
-  const fs::path dir = scratch("clinic");
+  const fs::path dir = realism_scratch("clinic");
   write_capture(clinic_capture(), dir);
   const json capture = json::parse(read_file(dir / "truth/capture.json"));
   EXPECT_EQ(capture["realism"]["realism"], "clinic");
@@ -214,13 +214,13 @@ TEST(ClinicCapture, IsAPhonesPhotosOfALiveHandWithEveryViewsOwnTruth) {
   }
   EXPECT_GT(checked, 60);
   // The same seeds give the same files; another capture seed photographs the same hand again.
-  const fs::path again = scratch("clinic_again");
+  const fs::path again = realism_scratch("clinic_again");
   write_capture(clinic_capture(), again);
   EXPECT_EQ(read_file(dir / "images/view_002.jpg"), read_file(again / "images/view_002.jpg"));
   EXPECT_EQ(read_file(dir / "truth/view_poses.json"), read_file(again / "truth/view_poses.json"));
   CaptureOptions other = clinic_capture();
   other.capture_seed = 99;
-  const fs::path retake = scratch("clinic_retake");
+  const fs::path retake = realism_scratch("clinic_retake");
   write_capture(other, retake);
   EXPECT_EQ(read_file(dir / "truth/angles.csv"), read_file(retake / "truth/angles.csv"));
   EXPECT_NE(read_file(dir / "truth/cameras.txt"), read_file(retake / "truth/cameras.txt"));

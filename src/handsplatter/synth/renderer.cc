@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <limits>
 #include <opencv2/imgproc.hpp>
 #include <random>
@@ -15,7 +16,6 @@
 namespace hs {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 constexpr unsigned kHandGeometry = 0;
 constexpr unsigned kTableGeometry = 1;
 constexpr unsigned kSleeveGeometry = 2;
@@ -68,7 +68,7 @@ void prop_mesh(const std::vector<Prop>& props, std::vector<Eigen::Vector3f>& ver
                                                 {2, 3, 7}, {2, 7, 6}, {3, 0, 4}, {3, 4, 7}};
   for (const Prop& p : props) {
     const auto base = static_cast<unsigned>(vertices.size());
-    const double c = std::cos(p.yaw_deg * kPi / 180.0), s = std::sin(p.yaw_deg * kPi / 180.0);
+    const double c = std::cos(p.yaw_deg * std::numbers::pi / 180.0), s = std::sin(p.yaw_deg * std::numbers::pi / 180.0);
     for (int k = 0; k < 8; ++k) {
       const double lx = ((k == 1 || k == 2 || k == 5 || k == 6) ? 0.5 : -0.5) * p.size.x();
       const double ly = ((k == 2 || k == 3 || k == 6 || k == 7) ? 0.5 : -0.5) * p.size.y();
@@ -218,7 +218,7 @@ struct Renderer::Impl {
     // Cells paired differently for the light and the environment (y, x vs x, y), so the two
     // are not correlated.
     const double r1 = (sy + hash_unit(key, 1)) / cells, r2 = (sx + hash_unit(key, 2)) / cells;
-    const double z = 2.0 * r1 - 1.0, phi = 2.0 * kPi * r2, s = std::sqrt(1.0 - z * z);
+    const double z = 2.0 * r1 - 1.0, phi = 2.0 * std::numbers::pi * r2, s = std::sqrt(1.0 - z * z);
     const Eigen::Vector3d light =
         light_source.position +
         light_source.radius_mm * Eigen::Vector3d(s * std::cos(phi), s * std::sin(phi), z);
@@ -250,7 +250,7 @@ struct Renderer::Impl {
     const double e1 = (sx + hash_unit(key, 3)) / cells, e2 = (sy + hash_unit(key, 4)) / cells;
     Eigen::Vector3d t, b;
     basis(n, t, b);
-    const double rr = std::sqrt(e1), ph = 2.0 * kPi * e2;
+    const double rr = std::sqrt(e1), ph = 2.0 * std::numbers::pi * e2;
     Eigen::Vector3d d = (rr * std::cos(ph) * t + rr * std::sin(ph) * b +
                          std::sqrt(std::max(0.0, 1.0 - e1)) * n).normalized();
     if (d.dot(ng) < 0) d -= 2.0 * d.dot(ng) * ng;  // mirrored back above the facet
@@ -335,7 +335,7 @@ RenderedView Renderer::render(const View& view, const RenderOptions& options) co
     // A straight streak: a line kernel of that length at that angle, normalised.
     const int half = static_cast<int>(std::ceil(0.5 * options.motion_blur_px));
     cv::Mat kernel = cv::Mat::zeros(2 * half + 1, 2 * half + 1, CV_32F);
-    const double a = options.motion_blur_angle_deg * kPi / 180.0;
+    const double a = options.motion_blur_angle_deg * std::numbers::pi / 180.0;
     const int steps = 8 * (2 * half + 1);
     for (int i = 0; i <= steps; ++i) {
       const double t = (static_cast<double>(i) / steps - 0.5) * options.motion_blur_px;

@@ -2,13 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 namespace hs {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-double deg(double rad) { return rad * 180.0 / kPi; }
-double rad(double deg) { return deg * kPi / 180.0; }
+double deg(double rad) { return rad * 180.0 / std::numbers::pi; }
+double rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
 Eigen::Vector3d orthogonal_unit(const Eigen::Vector3d& v, const Eigen::Vector3d& unit) {
   return (v - v.dot(unit) * unit).normalized();

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "handsplatter/synth/forearm.h"
@@ -10,10 +11,6 @@
 namespace hs {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
-// Lift of the lowest skin point above the table: a tenth of a millimetre keeps the contact
-// shadow without the two surfaces fighting for the same pixels.
-constexpr double kTableGapMm = 0.1;
 // Long enough to leave every view of the arc (about 270 mm away, 70 degrees wide).
 constexpr double kForearmLengthMm = 260.0;
 
@@ -150,7 +147,7 @@ ArcJitter draw_arc_jitter(const ArcOptions& options, std::mt19937_64& rng) {
 
 View arc_view(const HandScene& scene, const ArcOptions& options, const Camera& camera, double arc,
               const ArcJitter& j) {
-  const double kPiOver180 = kPi / 180.0;
+  const double kPiOver180 = std::numbers::pi / 180.0;
   const double alpha = arc * kPiOver180;
   const double distance = options.distance_mm * scene.subject_scale * (1.0 + j.distance);
   Eigen::Vector3d centre = scene.centre + distance * (std::cos(alpha) * scene.palmar_world +
@@ -199,7 +196,7 @@ std::vector<View> make_arc_views(const HandScene& scene, const ArcOptions& optio
     return std::uniform_real_distribution<double>(-half_width, half_width)(rng);
   };
   const Camera camera = arc_camera(options);
-  const double kPiOver180 = kPi / 180.0;
+  const double kPiOver180 = std::numbers::pi / 180.0;
   auto view_at = [&](double arc) {
     return arc_view(scene, options, camera, arc, draw_arc_jitter(options, rng));
   };

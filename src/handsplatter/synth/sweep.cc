@@ -3,6 +3,7 @@
 #include <Eigen/Geometry>
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 #include <random>
 
 #include "handsplatter/core/error.h"
@@ -10,7 +11,6 @@
 namespace hs {
 namespace {
 
-constexpr double kPi = 3.14159265358979323846;
 
 double catmull_rom(double p0, double p1, double p2, double p3, double f) {
   return 0.5 * (2 * p1 + (p2 - p0) * f + (2 * p0 - 5 * p1 + 4 * p2 - p3) * f * f +
@@ -63,7 +63,7 @@ std::vector<SweepFrame> make_sweep(const HandScene& scene, const CaptureConditio
   std::mt19937_64 rng(seed);
   std::vector<ArcJitter> jitter;
   for (int k = 0; k < k_count; ++k) jitter.push_back(draw_arc_jitter(arc, rng));
-  std::uniform_real_distribution<double> band(4.0, 11.0), turn(0.0, 2 * kPi);
+  std::uniform_real_distribution<double> band(4.0, 11.0), turn(0.0, 2 * std::numbers::pi);
   std::array<std::array<Wave, 2>, 3> shake;  // yaw, pitch, roll
   for (auto& axis : shake) {
     for (Wave& w : axis) w = {band(rng), turn(rng)};
@@ -73,7 +73,7 @@ std::vector<SweepFrame> make_sweep(const HandScene& scene, const CaptureConditio
   auto camera_at = [&](double t) {
     // Starts and ends at rest, twice the mean speed half way.
     const double u = std::clamp(t / options.seconds, 0.0, 1.0);
-    const double s = u - std::sin(2 * kPi * u) / (2 * kPi);
+    const double s = u - std::sin(2 * std::numbers::pi * u) / (2 * std::numbers::pi);
     const double arc_deg = arc.end_margin_deg + s * (180.0 - 2.0 * arc.end_margin_deg);
     ArcJitter j;
     auto mix = [&](auto get) { return smooth([&](int k) { return get(jitter[k]); }, k_count, t); };
@@ -86,12 +86,12 @@ std::vector<SweepFrame> make_sweep(const HandScene& scene, const CaptureConditio
     View view = arc_view(scene, arc, camera, arc_deg, j);
     std::array<double, 3> a{};
     for (int d = 0; d < 3; ++d) {
-      for (const Wave& w : shake[d]) a[d] += 0.5 * options.shake_deg * std::sin(2 * kPi * w.hz * t + w.phase);
+      for (const Wave& w : shake[d]) a[d] += 0.5 * options.shake_deg * std::sin(2 * std::numbers::pi * w.hz * t + w.phase);
     }
     // The phone turns about itself: cam' = shake * cam.
-    const Eigen::Quaterniond q(Eigen::AngleAxisd(a[2] * kPi / 180, Eigen::Vector3d::UnitZ()) *
-                               Eigen::AngleAxisd(a[1] * kPi / 180, Eigen::Vector3d::UnitX()) *
-                               Eigen::AngleAxisd(a[0] * kPi / 180, Eigen::Vector3d::UnitY()));
+    const Eigen::Quaterniond q(Eigen::AngleAxisd(a[2] * std::numbers::pi / 180, Eigen::Vector3d::UnitZ()) *
+                               Eigen::AngleAxisd(a[1] * std::numbers::pi / 180, Eigen::Vector3d::UnitX()) *
+                               Eigen::AngleAxisd(a[0] * std::numbers::pi / 180, Eigen::Vector3d::UnitY()));
     view.cam_from_world = Rigid3(q, Eigen::Vector3d::Zero()) * view.cam_from_world;
     return view;
   };
@@ -127,7 +127,7 @@ std::vector<SweepFrame> make_sweep(const HandScene& scene, const CaptureConditio
     const Eigen::Vector2d streak =
         camera.img_from_cam(close * scene.centre) - camera.img_from_cam(open * scene.centre);
     c.motion_blur_px = streak.norm();
-    c.motion_blur_angle_deg = std::atan2(streak.y(), streak.x()) * 180 / kPi;
+    c.motion_blur_angle_deg = std::atan2(streak.y(), streak.x()) * 180 / std::numbers::pi;
     frames.push_back(frame);
   }
   return frames;
