@@ -24,6 +24,7 @@
 #include <vector>
 
 #include "bench_main.h"
+#include "methods.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/settings.h"
 #include "handsplatter/core/numeric.h"
@@ -31,12 +32,6 @@
 #include "handsplatter/pipeline/joint_inputs.h"
 
 namespace {
-
-hs::EstimationMethod parse_method(const std::string& item) {
-  const auto m = hs::estimation_method_from_name(item);
-  if (!m) throw hs::UsageError("not a method (triangulation+refinement): " + item, "--methods");
-  return *m;
-}
 
 struct Spread {
   std::optional<double> base;
@@ -51,7 +46,7 @@ double percentile(std::vector<double> v, double p) {
 
 int run(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  std::vector<hs::EstimationMethod> methods = {parse_method("robust+none"), parse_method("robust+handfit")};
+  std::vector<hs::EstimationMethod> methods = hs::bench::parse_methods("robust+none,robust+handfit");
   int trials = 20;
   double rotation_deg = 0.3, centre_share = 0.003;
   std::uint64_t seed = 1;
@@ -68,11 +63,8 @@ int run(int argc, char** argv) {
     else if (args[i] == "--centre-share") centre_share = std::stod(value());
     else if (args[i] == "--seed") seed = std::stoull(value());
     else if (args[i] == "--set") settings.push_back(value());
-    else if (args[i] == "--methods") {
-      methods.clear();
-      std::stringstream list(value());
-      for (std::string item; std::getline(list, item, ',');) methods.push_back(parse_method(item));
-    } else if (out.empty()) out = args[i];
+    else if (args[i] == "--methods") methods = hs::bench::parse_methods(value());
+    else if (out.empty()) out = args[i];
     else workspaces.push_back(args[i]);
   }
   if (out.empty() || workspaces.empty() || trials < 2) {

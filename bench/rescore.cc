@@ -19,6 +19,7 @@
 #include <vector>
 
 #include "bench_main.h"
+#include "methods.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/numeric.h"
 #include "handsplatter/core/settings.h"
@@ -27,21 +28,9 @@
 
 namespace {
 
-std::vector<hs::EstimationMethod> parse_methods(const std::string& list) {
-  std::vector<hs::EstimationMethod> out;
-  std::stringstream in(list);
-  std::string item;
-  while (std::getline(in, item, ',')) {
-    const auto m = hs::estimation_method_from_name(item);
-    if (!m) throw hs::UsageError("not a method (triangulation+refinement): " + item, "--methods");
-    out.push_back(*m);
-  }
-  return out;
-}
-
 int run(int argc, char** argv) {
   std::vector<std::string> args(argv + 1, argv + argc);
-  std::vector<hs::EstimationMethod> methods = parse_methods("robust+none,robust+handfit");
+  std::vector<hs::EstimationMethod> methods = hs::bench::parse_methods("robust+none,robust+handfit");
   hs::JointEstimationOptions options;
   std::vector<std::filesystem::path> workspaces;
   std::vector<std::string> settings;  // --set PATH=VALUE on JointEstimationOptions, after the rest
@@ -51,7 +40,7 @@ int run(int argc, char** argv) {
       if (i + 1 >= args.size()) throw hs::UsageError("needs a value", args[i]);
       return args[++i];
     };
-    if (args[i] == "--methods") methods = parse_methods(value());
+    if (args[i] == "--methods") methods = hs::bench::parse_methods(value());
     else if (args[i] == "--no-offsets") options.handfit.estimate_offsets = false;
     else if (args[i] == "--offsets") options.handfit.estimate_offsets = true;
     else if (args[i] == "--masks") options.handfit.use_masks = true;
