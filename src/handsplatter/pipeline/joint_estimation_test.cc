@@ -299,5 +299,20 @@ TEST(JointEstimation, HandFitExcludesAJointWhoseIntervalIsTooWide) {
   }
 }
 
+TEST(JointEstimation, AFailedHandFitGivesItsReasonOncePerJoint) {
+  const Scene scene(1.0);
+  auto observations = observations_by_landmark(scene.observations);
+  observations[0].clear();  // no view found the wrist
+  const auto hand = estimate_hand(Triangulation::kRobust, Refinement::kHandFit, scene.views, observations,
+                                  scene.masks, {}, nullptr, Handedness::kRight, JointEstimationOptions{});
+  ASSERT_TRUE(hand.fit);
+  ASSERT_FALSE(hand.fit->fitted);
+  for (const auto& row : angle_rows(hand, AngleDefinition::kAnatomical, Handedness::kRight, "s1")) {
+    EXPECT_FALSE(row.angle_deg);
+    EXPECT_EQ(row.qc, "hand fit failed: " + hand.fit->failure);
+    EXPECT_NE(row.qc.find("wrist"), std::string::npos) << row.qc;
+  }
+}
+
 }  // namespace
 }  // namespace hs
