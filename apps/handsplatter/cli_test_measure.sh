@@ -23,6 +23,8 @@ grep -q "^handsplatter: the carving fraction must be in (0, 1\]: --carve-fractio
   || { echo "FAIL: measure: a bad option's error names its flag"; cat /tmp/hs_cli_err.$$; fail=1; }
 check "measure: bad QC view count" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out4" --qc-min-views 1
 grep -q ": --qc-min-views$" /tmp/hs_cli_err.$$ || { echo "FAIL: measure: the QC error names its flag"; cat /tmp/hs_cli_err.$$; fail=1; }
+check "measure: a bad --set value" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out4" --set joints.qc.min_views=1
+grep -q ": --set joints.qc.min_views$" /tmp/hs_cli_err.$$ || { echo "FAIL: measure: a --set error names its path"; cat /tmp/hs_cli_err.$$; fail=1; }
 check "measure: no training iterations" 2 "$bin" measure "$measure_tmp/junk" --out "$measure_tmp/out4" --iterations 0
 grep -q "^handsplatter: training needs at least 1 iteration: --iterations$" /tmp/hs_cli_err.$$ \
   || { echo "FAIL: measure: the trainer's error names its flag"; cat /tmp/hs_cli_err.$$; fail=1; }

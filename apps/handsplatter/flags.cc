@@ -43,4 +43,19 @@ void add_settings(CLI::App& cmd, std::vector<std::string>& settings, std::functi
       ->group("All options");
 }
 
+std::optional<std::string> setting_of_member(const std::vector<std::string>& settings,
+                                             const std::string& member) {
+  const std::size_t colons = member.rfind("::");
+  const std::string name = colons == std::string::npos ? member : member.substr(colons + 2);
+  std::optional<std::string> found;
+  for (const std::string& setting : settings) {
+    const std::string path = setting.substr(0, setting.find('='));
+    const std::size_t dot = path.rfind('.');
+    if ((dot == std::string::npos ? path : path.substr(dot + 1)) != name) continue;
+    if (found && *found != path) return std::nullopt;  // two paths end in it: cannot tell
+    found = path;
+  }
+  return found;
+}
+
 }  // namespace hs::cli

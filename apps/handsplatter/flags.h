@@ -35,4 +35,9 @@ CLI::Option* add_bound(CLI::App& cmd, const std::string& name, T& variable,
 // of `current()` with its value and exits.
 void add_settings(CLI::App& cmd, std::vector<std::string>& settings,
                   std::function<nlohmann::json()> current);
+// The one PATH of `settings` (PATH=VALUE) that ends in the member an hs::OptionError names
+// ("CarveOptions::min_views" -> "carve.min_views"), if exactly one does: a value given by --set
+// is then reported under the path the user typed, not under a flag bound to the same member.
+std::optional<std::string> setting_of_member(const std::vector<std::string>& settings,
+                                             const std::string& member);
 }  // namespace hs::cli

@@ -179,7 +179,12 @@ MeasureOptions resolve_measure_options(MeasureArgs& a) {
   o.refinement = a.no_hill_climb ? Refinement::kNone : *refinement_from_name(a.refinement);
   o.definition = *angle_definition_from_name(a.definition);
   set_options(o, a.settings);
-  o.check();
+  try {
+    o.check();
+  } catch (const OptionError& e) {
+    if (const auto path = setting_of_member(a.settings, e.where())) throw UsageError(e.what_part(), "--set " + *path);
+    throw;
+  }
   return o;
 }
 
