@@ -12,7 +12,6 @@
 namespace hs::hands {
 namespace {
 
-
 cv::Mat random_image(int width, int height, unsigned seed) {
   cv::Mat image(height, width, CV_8UC3);
   std::mt19937 rng(seed);

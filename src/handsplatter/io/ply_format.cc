@@ -35,7 +35,6 @@ PlyType parse_type(Tokens& tokens) {
   return *type;
 }
 
-
 }  // namespace
 
 std::optional<PlyType> ply_type_from_name(std::string_view name) {

@@ -44,6 +44,9 @@ struct RecoveryOptions {
 };
 HS_DESCRIBE(RecoveryOptions, max_neighbour_distance, min_presence)
 
+// The side the found views vote for, each weighted by its handedness score (a tie: right).
+Handedness voted_handedness(const std::vector<ViewLandmarks>& views);
+
 // The subject's hand in every view from what the palm detector found there. The hand is
 // `given`, else the views' vote (each view's most confident hand, weighted by its handedness
 // score). A view keeps its most confident hand of that side: a second hand in the picture (the
@@ -53,9 +56,6 @@ HS_DESCRIBE(RecoveryOptions, max_neighbour_distance, min_presence)
 // subjects, docs/ROBUSTNESS.md), so when three or more views, and a third or more of those that
 // found a hand, found only the other side's, the photos are of two different hands: an
 // hs::Error naming such views (`names` are the views' file names, `where` the photo folder).
-// The side the found views vote for, each weighted by its handedness score (a tie: right).
-Handedness voted_handedness(const std::vector<ViewLandmarks>& views);
-
 struct SubjectHand {
   Handedness hand = Handedness::kRight;
   std::vector<ViewLandmarks> views;

@@ -7,17 +7,12 @@
 #include <limits>
 #include <set>
 
-#include "handsplatter/core/assets.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/synth/pose.h"
 #include "handsplatter/synth/rig.h"
 
 namespace hs {
 namespace {
-
-HandAsset load_asset(Handedness hand) {
-  return load_hand_asset(asset_path(hand == Handedness::kLeft ? "left.glb" : "right.glb"), hand);
-}
 
 // Edges of the mesh that pass through a triangle they are not part of: a surface that crosses
 // itself has such an edge on one of the two crossing triangles (Moller's edge-triangle test, the
@@ -83,7 +78,7 @@ int crossing_edges(const std::vector<Eigen::Vector3d>& vertices,
 }
 
 TEST(Anatomy, DefaultIsTheRig) {
-  const HandAsset asset = load_asset(Handedness::kLeft);
+  const HandAsset asset = load_hand_asset(Handedness::kLeft);
   const HandRig rig(asset, SubjectShape{});
   EXPECT_TRUE(HandAnatomy{}.is_identity());
   HandAnatomy almost;
@@ -95,7 +90,7 @@ TEST(Anatomy, DefaultIsTheRig) {
 }
 
 TEST(Anatomy, PalmWidthAndGirthScaleWhatTheySay) {
-  const HandAsset asset = load_asset(Handedness::kRight);
+  const HandAsset asset = load_hand_asset(Handedness::kRight);
   const HandRig plain(asset, SubjectShape{});
   SubjectShape shape;
   shape.anatomy.palm_width = 1.1;
@@ -134,7 +129,7 @@ TEST(Anatomy, RandomHandsKeepTheirSkinWhole) {
   // fingers press into each other and the palm (skinning knows no contact), so a few more
   // crossings are allowed there.
   for (Handedness hand : {Handedness::kLeft, Handedness::kRight}) {
-    const HandAsset asset = load_asset(hand);
+    const HandAsset asset = load_hand_asset(hand);
     const HandRig plain(asset, SubjectShape{});
     const std::array<std::string, 3> poses = {"extended", "rest", "fist"};
     std::array<int, 3> baseline_n{};

@@ -8,7 +8,6 @@
 #include <random>
 #include <sstream>
 
-#include "handsplatter/core/assets.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/file_util.h"
 #include "handsplatter/core/image.h"
@@ -228,8 +227,7 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
   shape.scale = o.subject_scale;
   shape.anatomy = resolve_anatomy(o.anatomy, mix_hash(o.seed + 105));
   check_anatomy(shape.anatomy, "anatomy " + o.anatomy);
-  const HandAsset asset = load_hand_asset(
-      asset_path(o.hand == Handedness::kLeft ? "left.glb" : "right.glb"), o.hand);
+  const HandAsset asset = load_hand_asset(o.hand);
   const HandRig rig(asset, shape);
   Finger isolated = Finger::kIndex;
   const JointAngles requested = resolve_pose(o, rig, isolated);

@@ -8,6 +8,7 @@
 #include <map>
 #include <string>
 
+#include "handsplatter/core/assets.h"
 #include "handsplatter/core/error.h"
 
 namespace hs {
@@ -198,6 +199,10 @@ HandAsset load_hand_asset(const std::filesystem::path& glb, Handedness hand) {
     out.faces.push_back(face);
   }
   return out;
+}
+
+HandAsset load_hand_asset(Handedness hand) {
+  return load_hand_asset(asset_path(hand == Handedness::kLeft ? "left.glb" : "right.glb"), hand);
 }
 
 }  // namespace hs

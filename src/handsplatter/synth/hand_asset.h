@@ -5,7 +5,7 @@
 // Joint order is the WebXR XRHand order (see RigJoint); the two files list their skin joints in
 // different orders, so joints are matched by node name, never by position in the skin.
 //
-//   HandAsset left = load_hand_asset(asset_path("left.glb"), Handedness::kLeft);
+//   HandAsset left = load_hand_asset(Handedness::kLeft);  // or (path to a .glb, side)
 //
 // A file that is not a skinned hand of this layout is an hs::Error naming the file and the part
 // (accessor, joint, attribute) that is wrong.
@@ -44,5 +44,7 @@ struct HandAsset {
 };
 
 HandAsset load_hand_asset(const std::filesystem::path& glb, Handedness hand);
+// The side's own file from the assets folder (core/assets.h): left.glb or right.glb.
+HandAsset load_hand_asset(Handedness hand);
 
 }  // namespace hs

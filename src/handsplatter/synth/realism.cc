@@ -11,7 +11,6 @@
 namespace hs {
 namespace {
 
-
 // A phone's sensor and lens as its EXIF names them; the focal range is the capture's.
 struct PhoneModel {
   const char* make;

@@ -5,15 +5,10 @@
 #include <cmath>
 #include <random>
 
-#include "handsplatter/core/assets.h"
 #include "handsplatter/core/error.h"
 
 namespace hs {
 namespace {
-
-HandAsset load(Handedness hand) {
-  return load_hand_asset(asset_path(hand == Handedness::kLeft ? "left.glb" : "right.glb"), hand);
-}
 
 JointAngles random_angles(std::mt19937& rng) {
   std::uniform_real_distribution<double> flex(-20.0, 95.0), abd(-15.0, 15.0);
@@ -27,7 +22,7 @@ JointAngles random_angles(std::mt19937& rng) {
 
 TEST(HandAsset, LoadsBothHandsWithWeightsThatSumToOne) {
   for (Handedness hand : {Handedness::kLeft, Handedness::kRight}) {
-    const HandAsset asset = load(hand);
+    const HandAsset asset = load_hand_asset(hand);
     EXPECT_GT(asset.vertices.size(), 500u);
     EXPECT_GT(asset.faces.size(), 1000u);
     ASSERT_EQ(asset.skin_weights.size(), asset.vertices.size());
@@ -46,7 +41,7 @@ TEST(HandAsset, MissingFileIsAnError) {
 TEST(HandRig, AnglesSetOnTheRigMeasureBackWithinAHundredthOfADegree) {
   std::mt19937 rng(7);
   for (Handedness hand : {Handedness::kLeft, Handedness::kRight}) {
-    const HandRig rig(load(hand), SubjectShape{});
+    const HandRig rig(load_hand_asset(hand), SubjectShape{});
     for (int trial = 0; trial < 20; ++trial) {
       const JointAngles set = random_angles(rng);
       const JointAngles got = rig.measure(rig.pose(set));
@@ -63,7 +58,7 @@ TEST(HandRig, AnglesSetOnTheRigMeasureBackWithinAHundredthOfADegree) {
 TEST(HandRig, HingeFlexionIsTheAngleBetweenTheBoneAxes) {
   // From joint positions alone, without the rig's frames: the unsigned angle between the posed
   // bone axes at a PIP must equal the flexion that was set.
-  const HandRig rig(load(Handedness::kLeft), SubjectShape{});
+  const HandRig rig(load_hand_asset(Handedness::kLeft), SubjectShape{});
   JointAngles set = rig.bind_angles();
   set.flexion[1][1] = 63.0;
   const PosedHand posed = rig.pose(set);
@@ -77,7 +72,7 @@ TEST(HandRig, HingeFlexionIsTheAngleBetweenTheBoneAxes) {
 }
 
 TEST(HandRig, BindAnglesReproduceTheBindPoseExceptHingeAbduction) {
-  const HandRig rig(load(Handedness::kRight), SubjectShape{});
+  const HandRig rig(load_hand_asset(Handedness::kRight), SubjectShape{});
   const JointAngles bind = rig.bind_angles();
   const PosedHand posed = rig.pose(bind);
   // Finger metacarpals and the whole MCP chain up to the PIP keep their bind places: only the
@@ -91,7 +86,7 @@ TEST(HandRig, BindAnglesReproduceTheBindPoseExceptHingeAbduction) {
 }
 
 TEST(HandRig, SubjectShapeScalesBonesAsAsked) {
-  const HandAsset asset = load(Handedness::kLeft);
+  const HandAsset asset = load_hand_asset(Handedness::kLeft);
   SubjectShape shape;
   shape.scale = 1.1;
   shape.anatomy.bone_length[2][1] = 0.9;  // middle proximal phalanx
@@ -117,7 +112,7 @@ TEST(HandRig, SubjectShapeScalesBonesAsAsked) {
 
 TEST(HandRig, PrintsTheBindAnglesForTheRecord) {
   for (Handedness hand : {Handedness::kLeft, Handedness::kRight}) {
-    const HandRig rig(load(hand), SubjectShape{});
+    const HandRig rig(load_hand_asset(hand), SubjectShape{});
     const JointAngles bind = rig.bind_angles();
     for (int f = 0; f < kFingerCount; ++f) {
       std::printf("%s %s: %.2f %.2f %.2f abd %.2f\n", std::string(handedness_name(hand)).c_str(),

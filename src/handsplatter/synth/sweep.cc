@@ -11,7 +11,6 @@
 namespace hs {
 namespace {
 
-
 double catmull_rom(double p0, double p1, double p2, double p3, double f) {
   return 0.5 * (2 * p1 + (p2 - p0) * f + (2 * p0 - 5 * p1 + 4 * p2 - p3) * f * f +
                 (3 * p1 - p0 - 3 * p2 + p3) * f * f * f);

@@ -4,7 +4,6 @@
 
 #include <opencv2/core.hpp>
 
-#include "handsplatter/core/assets.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/synth/hand_asset.h"
 
@@ -126,7 +125,7 @@ TEST(Sweep, OptionsOutOfRangeAreUsageErrors) {
 // Under a rolling shutter each row sees from its own moment: with the camera turning, the middle
 // rows match a global-shutter picture from the middle pose and the top and bottom rows do not.
 TEST(RollingShutter, EachRowSeesFromItsOwnReadout) {
-  const HandAsset asset = load_hand_asset(asset_path("left.glb"), Handedness::kLeft);
+  const HandAsset asset = load_hand_asset(Handedness::kLeft);
   const HandRig rig(asset, SubjectShape{});
   const HandScene scene = build_hand_scene(rig, rig.bind_angles(), 3, 0, 1);
   ArcOptions arc;
