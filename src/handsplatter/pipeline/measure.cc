@@ -218,13 +218,14 @@ void stage_poses(RunState& s, const MeasureOptions& o) {
     } else {
       log_info("poses: running COLMAP on " + std::to_string(s.photos.names.size()) + " images");
       ColmapOptions colmap = o.colmap;
-      // A video's frames are in its sweep's order; the sweep's ends do not meet.
-      if (s.video) colmap.wrap = false;
+      colmap.sweep = s.video.has_value();
       SfmResult sfm_result = run_colmap(images_dir, s.photos.names, dir / "colmap", colmap);
       sfm = {{"colmap_first_registered", sfm_result.first_registered},
              {"colmap_retries", sfm_result.retries},
              {"colmap_matched_pairs", sfm_result.matched_pairs},
-             {"colmap_all_pairs", sfm_result.widened}};
+             {"colmap_all_pairs", sfm_result.widened},
+             {"colmap_finer_features", sfm_result.finer},
+             {"colmap_folded_models", sfm_result.folded}};
       model = std::move(sfm_result.model);
       source = "colmap";
     }

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cstdio>
 #include <fstream>
+#include <map>
+#include <numbers>
 #include <optional>
 
 #include "handsplatter/core/error.h"
@@ -19,6 +21,11 @@ void ColmapOptions::check() const {
   if (max_features < 100) throw UsageError("at least 100 SIFT features per image are needed", "--sfm-features");
   if (exhaustive_up_to < 2) throw UsageError("exhaustive_up_to must be at least 2", "colmap options");
   if (upsample_below < 0) throw UsageError("the size below which SIFT doubles the images must not be negative", "colmap options");
+  if (!(finer_peak_threshold >= 0 && finer_peak_threshold < 1)) {
+    throw UsageError("the finer features' contrast threshold must be within 0-1", "colmap options");
+  }
+  if (!(fold_ratio > 1)) throw UsageError("the fold ratio must be over 1", "colmap options");
+  if (!(fold_min_turn_deg >= 0)) throw UsageError("the fold's least turn must not be negative", "colmap options");
   if (neighbours < 1) throw UsageError("each image needs at least 1 neighbour to match", "colmap options");
   if (!(retry_below >= 0 && retry_below <= 1)) {
     throw UsageError("the registered fraction that triggers a retry must be within 0-1", "colmap options");
@@ -64,7 +71,46 @@ std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours, bool wra
   return pairs;
 }
 
+std::optional<CameraJump> sweep_jump(const ColmapModel& model, const std::vector<std::string>& image_names,
+                                     double ratio, double min_turn_deg) {
+  std::map<std::string, Eigen::Quaterniond> rotation;
+  for (const auto& [id, image] : model.images) rotation[image.name] = image.cam_from_world.rotation;
+  struct Step {
+    int from, to;
+    double turn_deg;
+  };
+  std::vector<Step> steps;
+  int last = -1;
+  for (int k = 0; k < static_cast<int>(image_names.size()); ++k) {
+    const auto it = rotation.find(image_names[k]);
+    if (it == rotation.end()) continue;
+    if (last >= 0) {
+      const double turn = it->second.angularDistance(rotation.at(image_names[last])) * 180 / std::numbers::pi;
+      steps.push_back({last, k, turn / (k - last)});
+    }
+    last = k;
+  }
+  if (steps.size() < 2) return std::nullopt;
+  std::vector<double> turns;
+  for (const Step& step : steps) turns.push_back(step.turn_deg);
+  std::nth_element(turns.begin(), turns.begin() + turns.size() / 2, turns.end());
+  const double median = turns[turns.size() / 2];
+  for (const Step& step : steps) {
+    if (step.turn_deg > ratio * median && step.turn_deg > min_turn_deg) {
+      return CameraJump{image_names[step.from], image_names[step.to], step.turn_deg, median};
+    }
+  }
+  return std::nullopt;
+}
+
 namespace {
+
+std::string describe_jump(const CameraJump& jump) {
+  char text[256];
+  std::snprintf(text, sizeof text, "the cameras of %s and %s turn by %.0f degrees per frame, the sweep's median is %.1f",
+                jump.from.c_str(), jump.to.c_str(), jump.turn_deg, jump.median_deg);
+  return text;
+}
 
 class ColmapSession {
  public:
@@ -134,7 +180,10 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   const auto sparse = workspace / "sparse";
   const auto list = workspace / "image_list.txt";
   // A re-run starts over: COLMAP would otherwise add to the old database and models.
-  for (const auto& old : {database, features, retry_database}) fs::remove(old);
+  for (const auto& old : {database, features, retry_database, workspace / "database_finer.db",
+                          workspace / "database_finer_guided.db"}) {
+    fs::remove(old);
+  }
   for (const auto& entry : fs::directory_iterator(workspace)) {
     if (entry.path().filename().string().starts_with("sparse")) fs::remove_all(entry.path());
   }
@@ -148,15 +197,22 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   const int sift_side = std::min(std::max(first.cols, first.rows), options.max_image_size);
   const int first_octave = sift_side < options.upsample_below ? -1 : 0;
   const std::string threads = std::to_string(options.threads);
-  colmap.step("feature_extractor",
-              {"--database_path", database.string(), "--image_path", image_folder.string(),
-               "--image_list_path", list.string(), "--ImageReader.single_camera", "1",
-               "--ImageReader.camera_model", options.camera_model, "--SiftExtraction.use_gpu", "0",
-               "--SiftExtraction.num_threads", threads, "--SiftExtraction.max_image_size",
-               std::to_string(options.max_image_size), "--SiftExtraction.first_octave",
-               std::to_string(first_octave), "--SiftExtraction.max_num_features",
-               std::to_string(options.max_features)});
-  number_images_by_name(database);
+  auto extract = [&](const fs::path& db, int octave, double peak_threshold) {
+    std::vector<std::string> args = {
+        "--database_path", db.string(), "--image_path", image_folder.string(),
+        "--image_list_path", list.string(), "--ImageReader.single_camera", "1",
+        "--ImageReader.camera_model", options.camera_model, "--SiftExtraction.use_gpu", "0",
+        "--SiftExtraction.num_threads", threads, "--SiftExtraction.max_image_size",
+        std::to_string(options.max_image_size), "--SiftExtraction.first_octave",
+        std::to_string(octave), "--SiftExtraction.max_num_features",
+        std::to_string(options.max_features)};
+    if (peak_threshold > 0) {
+      args.insert(args.end(), {"--SiftExtraction.peak_threshold", std::to_string(peak_threshold)});
+    }
+    colmap.step("feature_extractor", args);
+    number_images_by_name(db);
+  };
+  extract(database, first_octave, 0);
   const int n = static_cast<int>(image_names.size());
   // COLMAP's pair list is a name and a name per line, split at spaces; its own sequential
   // matcher (no wrap-around) serves names it could not read back.
@@ -164,12 +220,13 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     return name.find_first_of(" \t\r\n") != std::string::npos;
   });
   // COLMAP's sequential matcher pairs each image with the next `neighbours`, without wrapping.
-  const auto pairs = neighbour_pairs(n, options.neighbours, listable && options.wrap);
+  const auto pairs = neighbour_pairs(n, options.neighbours, listable && options.wrap && !options.sweep);
   // Our exact matcher (sift_matching.h: the same matches every run), COLMAP's geometric
-  // verification; a retry matches guided by the first matching's verified geometry, as COLMAP's
-  // guided matching does. Names with spaces cannot go in COLMAP's match list: COLMAP's own
-  // (randomised) matchers take those.
-  auto match = [&](const fs::path& db, bool all_pairs, bool guided) {
+  // verification; with a `guide` (a database already matched and verified), guided by its
+  // verified geometry, as COLMAP's guided matching does. Names with spaces cannot go in COLMAP's
+  // match list: COLMAP's own (randomised) matchers take those, guided by their own verification.
+  auto match = [&](const fs::path& db, bool all_pairs, const fs::path& guide) {
+    const bool guided = !guide.empty();
     if (listable) {
       std::vector<std::pair<std::string, std::string>> named;
       if (all_pairs) {
@@ -181,7 +238,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
       }
       const auto raw = workspace / "raw_matches.txt";
       write_raw_matches(db, named, SiftMatchOptions{}, options.threads > 0 ? options.threads : thread_count(),
-                        raw, guided ? database : fs::path());
+                        raw, guide);
       colmap.step("matches_importer",
                   {"--database_path", db.string(), "--match_list_path", raw.string(), "--match_type",
                    "raw", "--SiftMatching.use_gpu", "0",
@@ -221,11 +278,12 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   // before matching.
   fs::copy_file(database, features, fs::copy_options::overwrite_existing);
   const bool all_first = options.matcher == ColmapMatcher::kExhaustive;
-  match(database, all_first, false);
+  match(database, all_first, {});
   map(database, sparse, nullptr);
 
   SfmResult result;
   std::optional<Error> broken;
+  std::optional<CameraJump> fold;
   result.total = static_cast<int>(image_names.size());
   auto keep_largest = [&](const fs::path& models) {
     for (const auto& entry : fs::directory_iterator(models)) {
@@ -244,11 +302,19 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
         if (!broken) broken = e;
         continue;
       }
-      if (static_cast<int>(model.images.size()) > result.registered) {
-        result.registered = static_cast<int>(model.images.size());
-        result.model = std::move(model);
-        result.model_folder = entry.path();
+      if (static_cast<int>(model.images.size()) <= result.registered) continue;
+      if (options.sweep) {
+        if (const auto jump = sweep_jump(model, image_names, options.fold_ratio, options.fold_min_turn_deg)) {
+          log_warning("COLMAP's model of " + std::to_string(model.images.size()) +
+                      " frames is folded (" + describe_jump(*jump) + "), passed over");
+          ++result.folded;
+          if (!fold) fold = jump;
+          continue;
+        }
       }
+      result.registered = static_cast<int>(model.images.size());
+      result.model = std::move(model);
+      result.model_folder = entry.path();
     }
   };
   keep_largest(sparse);
@@ -272,7 +338,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   auto retry_match = [&](bool all_pairs) {
     if (!retry_database_made) fs::copy_file(features, retry_database, fs::copy_options::overwrite_existing);
     retry_database_made = true;
-    match(retry_database, all_pairs, true);
+    match(retry_database, all_pairs, database);
   };
   for (std::size_t k = 0; k < options.retries.size() && too_few(); ++k) {
     report("mapping again with looser registration (" + std::to_string(options.retries[k].min_inliers) +
@@ -294,11 +360,37 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     result.matched_pairs = n * (n - 1) / 2;
     keep_largest(models);
   }
+  // Last, new features: where a close photo fills the view with skin, SIFT finds a hundred or so
+  // (skin has little contrast), too few to tie that view to its neighbours. Extracted again on
+  // the images doubled and with a lower contrast threshold, matched, then matched again guided by
+  // that matching's geometry, and mapped with the loosest thresholds.
+  if (too_few() && options.finer_peak_threshold > 0) {
+    report("extracting finer features (images doubled, contrast threshold " +
+           std::to_string(options.finer_peak_threshold) + ")");
+    const auto finer = workspace / "database_finer.db";
+    const auto finer_guided = workspace / "database_finer_guided.db";
+    for (const auto& old : {finer, finer_guided}) fs::remove(old);
+    extract(finer, -1, options.finer_peak_threshold);
+    fs::copy_file(finer, finer_guided);
+    const bool every = all_first || result.widened;
+    if (listable) match(finer, every, {});
+    match(finer_guided, every, finer);
+    const fs::path models = workspace / "sparse_finer";
+    map(finer_guided, models, options.retries.empty() ? nullptr : &options.retries.back());
+    ++result.retries;
+    result.finer = true;
+    keep_largest(models);
+  }
   fs::remove(features);
   if (result.registered == 0 && broken) {
     throw Error("COLMAP wrote no complete model (a crash or a full disk while writing?): " +
                     broken->what_part(),
                 broken->where());
+  }
+  if (result.registered == 0 && fold) {
+    throw Error("every model COLMAP built of the frames is folded (" + describe_jump(*fold) +
+                    "): its camera poses would be wrong; film the sweep again, slower and without pauses",
+                colmap.log().string());
   }
   if (result.registered == 0) {
     throw Error("COLMAP registered no images (too little texture or overlap between the photos?)",

@@ -13,6 +13,8 @@
 //      baselines, once) and mapped with each of `retries` again
 //   -> kAuto, when still too few: every pair matched (as the retry) and mapped with the loosest
 //      thresholds, for photos whose file order is not the order they were taken in
+//   -> when still too few: features extracted again, finer (`finer_peak_threshold`), matched
+//      (every pair if every pair was), matched again guided, mapped with the loosest thresholds
 //   the largest of all the models is kept.
 //
 // A retry costs a matching and a mapping, so it runs only on captures that need it: at the ends
@@ -57,10 +59,17 @@ struct ColmapOptions {
   ColmapMatcher matcher = ColmapMatcher::kAuto;
   int neighbours = 5;                 // matched on either side of an image in file order
   // The last images matched with the first too: photos of a walk round the hand may close the
-  // circle, and their file order need not start at an end. A video's frames are in the order of
-  // its sweep, whose ends (palmar and dorsal on a 180 degree arc) see nothing in common: there,
-  // matching them only offers the mapper wrong pairs to fold the model on.
+  // circle, and their file order need not start at an end. Never for a `sweep`.
   bool wrap = true;
+  // The images are the frames of one sweep in file order (a video's): its ends (palmar and
+  // dorsal on a 180 degree arc) see nothing in common, so they are not matched (that only offers
+  // the mapper wrong pairs to fold the model on), and a model whose cameras jump between
+  // neighbouring frames (sweep_jump, by more than `fold_ratio` times the sweep's median turn) is
+  // folded and passed over: a fold turns half the cameras by 60-130 degrees at once
+  // (BENCHMARKS.md, video), which no hand-held sweep does between two frames.
+  bool sweep = false;
+  double fold_ratio = 4;
+  double fold_min_turn_deg = 20;  // and by more than this (a slow sweep's median turn is small)
   int exhaustive_up_to = 60;          // kAuto: every pair only for at most this many images
   int max_image_size = 1600;          // SIFT on images capped at this many pixels per side
   // SIFT on the images doubled (SiftExtraction.first_octave -1, COLMAP's default) only when
@@ -78,9 +87,14 @@ struct ColmapOptions {
   double step_timeout_s = 3600;
   double retry_below = 0.9;           // registered fraction that triggers a retry; 0: never
   std::vector<ColmapRetry> retries = {{15, 0.15}, {10, 0.10}};
+  // The last retry's SIFT contrast threshold (SiftExtraction.peak_threshold; COLMAP's default is
+  // 0.02 / 3 octave levels = 0.0067), on the images doubled: a close hand-held photo of the palm
+  // gave about 100 features at the default, 1200 at this (BENCHMARKS.md, accuracy). 0: no such
+  // retry.
+  double finer_peak_threshold = 0.002;
   void check() const;
 };
-HS_DESCRIBE(ColmapOptions, binary, matcher, neighbours, wrap, exhaustive_up_to, max_image_size, upsample_below, max_features, camera_model, threads, step_timeout_s, retry_below, retries)
+HS_DESCRIBE(ColmapOptions, binary, matcher, neighbours, wrap, sweep, fold_ratio, fold_min_turn_deg, exhaustive_up_to, max_image_size, upsample_below, max_features, camera_model, threads, step_timeout_s, retry_below, retries, finer_peak_threshold)
 
 struct SfmResult {
   ColmapModel model;                    // the largest model, in the original images' pixels
@@ -91,6 +105,8 @@ struct SfmResult {
   int first_registered = 0;   // what the first mapping registered
   int matched_pairs = 0;      // image pairs matched (every pair once `widened`)
   bool widened = false;       // kAuto matched every pair after the neighbours and retries registered too few
+  bool finer = false;         // features were extracted again, finer, after every other retry
+  int folded = 0;             // a sweep's models passed over as folded (sweep_jump)
 };
 
 // The image pairs (i < j, indices into the images in file order) each within `neighbours` of
@@ -98,8 +114,21 @@ struct SfmResult {
 // 2 * neighbours >= n - 1 (wrapping) or neighbours >= n - 1.
 std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours, bool wrap = true);
 
+// Where a sweep's cameras jump: the registered images taken in the order of `image_names`, each
+// neighbouring two's turn (the angle between their rotations) per image between them; the first
+// such turn over `ratio` times the median of them all and over `min_turn_deg`. nullopt when there
+// is none or fewer than three of the names are registered.
+struct CameraJump {
+  std::string from, to;  // image names
+  double turn_deg = 0;   // per image between them
+  double median_deg = 0;
+};
+std::optional<CameraJump> sweep_jump(const ColmapModel& model, const std::vector<std::string>& image_names,
+                                     double ratio, double min_turn_deg);
+
 // `image_names` are file names inside `image_folder`. Throws hs::Error when COLMAP is missing,
-// a step fails or runs past `step_timeout_s`, or no model is produced.
+// a step fails or runs past `step_timeout_s`, or no model is produced (naming the jump when
+// every model of a sweep was folded).
 SfmResult run_colmap(const std::filesystem::path& image_folder,
                      const std::vector<std::string>& image_names,
                      const std::filesystem::path& workspace, const ColmapOptions& options);

@@ -6,7 +6,10 @@
 
 #include "handsplatter/core/subprocess.h"
 
+#include <algorithm>
 #include <fstream>
+#include <map>
+#include <numbers>
 #include <set>
 
 #include <Eigen/Geometry>
@@ -15,6 +18,7 @@
 #include "handsplatter/core/file_util.h"
 #include "handsplatter/core/image.h"
 #include "handsplatter/sfm/pose_error.h"
+#include "handsplatter/sfm/sift_matching.h"
 #include "handsplatter/synth/test_capture.h"
 
 namespace hs {
@@ -95,6 +99,41 @@ TEST(ColmapRunner, NeighbourPairsWrapRoundAndNeverRepeat) {
   EXPECT_EQ(neighbour_pairs(9, 8, false).size(), 36u);
 }
 
+// A fold (COLMAP's mirror ambiguity on a sweep: half the cameras turned at once) against a
+// hand-held arc, on the true cameras of the test capture taken as a sweep's frames.
+TEST(ColmapRunner, SweepJumpFindsAFoldNotTheArc) {
+  ColmapModel model = read_colmap_model(capture_dir() / "truth");
+  std::vector<std::string> names;
+  for (const auto& [id, image] : model.images) names.push_back(image.name);
+  std::sort(names.begin(), names.end());
+  ASSERT_EQ(names.size(), 24u);
+  EXPECT_FALSE(sweep_jump(model, names, 4, 20)) << "24 views on 180 degrees turn about 7.5 each";
+  // A frame that did not register: its neighbours' turn counts per frame between them.
+  std::erase_if(model.images, [](const auto& entry) { return entry.second.name == "view_005.png"; });
+  EXPECT_FALSE(sweep_jump(model, names, 4, 20));
+
+  const Eigen::Quaterniond fold(Eigen::AngleAxisd(110 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()));
+  for (auto& [id, image] : model.images) {
+    if (image.name >= "view_012.png") image.cam_from_world.rotation = image.cam_from_world.rotation * fold;
+  }
+  const auto jump = sweep_jump(model, names, 4, 20);
+  ASSERT_TRUE(jump);
+  EXPECT_EQ(jump->from, "view_011.png");
+  EXPECT_EQ(jump->to, "view_012.png");
+  EXPECT_GT(jump->turn_deg, 60);
+  EXPECT_NEAR(jump->median_deg, 7.5, 2.5);
+  EXPECT_FALSE(sweep_jump(model, names, 4, 200)) << "no turn over the least one";
+
+  // Photos in another order than the sweep's look folded: why only a sweep is checked.
+  std::reverse(names.begin() + 6, names.begin() + 18);
+  EXPECT_TRUE(sweep_jump(read_colmap_model(capture_dir() / "truth"), names, 4, 20));
+  ColmapModel two;
+  for (const auto& [id, image] : model.images) {
+    if (two.images.size() < 2) two.images[id] = image;
+  }
+  EXPECT_FALSE(sweep_jump(two, names, 4, 0)) << "two frames have one turn: nothing to compare";
+}
+
 TEST(ColmapRunner, MissingBinaryAndTooFewImagesAreClearErrors) {
   const auto workspace = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_err";
   ColmapOptions options;
@@ -110,8 +149,9 @@ TEST(ColmapRunner, MissingBinaryAndTooFewImagesAreClearErrors) {
 }
 
 TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
-  // Eight neighbouring views and one blank image: at most 8 of 9 (89%) can register, below the
-  // 90% that triggers the retry.
+  // Eight neighbouring views, the next one faint (its contrast cut to a sixth) and a blank image:
+  // at most 9 of 10 can register, and at COLMAP's contrast threshold the faint view's few features
+  // keep it out, so every retry runs.
   const auto dir = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_retry";
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir / "images");
@@ -121,20 +161,45 @@ TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
     std::filesystem::copy_file(capture_dir() / "images" / name, dir / "images" / name);
   }
   const cv::Mat first = read_image_rgb(dir / "images" / names.front());
+  {
+    const cv::Mat next = read_image_rgb(capture_dir() / "images" / names_in(capture_dir() / "images")[8]);
+    cv::Mat faint;
+    next.convertTo(faint, -1, 1.0 / 6, 0.5 * cv::mean(next)[0]);
+    names.push_back("view_faint.png");
+    write_image(dir / "images" / names.back(), faint);
+  }
   names.push_back("blank image.png");  // a space: COLMAP's pair list cannot name it
   write_image(dir / "images" / names.back(), cv::Mat(first.size(), CV_8UC3, cv::Scalar(90, 90, 90)));
   const SfmResult result = run_colmap(dir / "images", names, dir / "ws", ColmapOptions{});
   EXPECT_TRUE(result.widened) << "still too few after every retry, so every pair is matched";
-  EXPECT_EQ(result.retries, 4) << "the blank image never registers, so every looser mapping runs, "
-                                  "on the first matches and after guided matching";
+  EXPECT_TRUE(result.finer) << "and then features are extracted again, finer";
+  EXPECT_EQ(result.retries, 5) << "the blank image never registers, so every looser mapping runs, "
+                                  "on the first matches, after guided matching and on finer features";
   EXPECT_GE(result.registered, result.first_registered);
-  EXPECT_EQ(result.registered, 8);
   for (const auto& [id, image] : result.model.images) EXPECT_NE(image.name, "blank image.png");
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "features.db"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "database_retry.db"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "sparse_looser2"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "sparse_retry2"));
   EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "sparse_all_pairs"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "ws" / "sparse_finer"));
+  // Finer: with a third of the contrast threshold SIFT finds several times the features on the
+  // faint view.
+  auto features = [&](const std::string& database) {
+    std::map<std::string, long> rows;
+    for (const auto& [name, descriptors] : read_sift_descriptors(dir / "ws" / database)) {
+      rows[name] = descriptors.rows();
+    }
+    return rows;
+  };
+  const auto default_rows = features("database.db");
+  const auto finer_rows = features("database_finer.db");
+  EXPECT_GT(finer_rows.at("view_faint.png"), 10 * default_rows.at("view_faint.png"));  // 34 -> 1809 here
+  // Every earlier mapping left it out (the finer retry ran: fewer than 9 registered), the finer
+  // features register it.
+  EXPECT_EQ(result.registered, 9);
+  EXPECT_TRUE(std::any_of(result.model.images.begin(), result.model.images.end(),
+                          [](const auto& entry) { return entry.second.name == "view_faint.png"; }));
 
   ColmapOptions never;
   never.retry_below = 0;
@@ -142,6 +207,8 @@ TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "database_retry.db"));  // a re-run starts over
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "sparse_retry1"));
   EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "sparse_looser1"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "database_finer.db"));
+  EXPECT_FALSE(std::filesystem::exists(dir / "ws" / "sparse_finer"));
 }
 
 // A COLMAP that crashes or hangs, stood in for by a script in the binary's place.
@@ -247,6 +314,7 @@ TEST(ColmapRunner, AHalfWrittenModelIsPassedOverAndNamed) {
   ColmapOptions once;
   once.binary = wrapper("cut_all", 1000);
   once.retries.clear();
+  once.finer_peak_threshold = 0;
   once.matcher = ColmapMatcher::kSequential;
   try {
     run_colmap(capture_dir() / "images", names, dir / "ws_all", once);
