@@ -217,9 +217,18 @@ void stage_poses(RunState& s, const MeasureOptions& o) {
       source = "transforms " + o.transforms->string();
     } else {
       log_info("poses: running COLMAP on " + std::to_string(s.photos.names.size()) + " images");
-      ColmapOptions colmap = o.colmap;
-      colmap.sweep = s.video.has_value();
-      SfmResult sfm_result = run_colmap(images_dir, s.photos.names, dir / "colmap", colmap);
+      // A video's frames are one sweep: their times let the runner tell a fold from the sweep.
+      std::vector<double> sweep_times;
+      if (s.video) {
+        std::map<std::string, double> time_of;
+        for (const TakenFrame& frame : s.video->frames) time_of[frame.name] = frame.time_s;
+        for (const std::string& name : s.photos.names) {
+          const auto it = time_of.find(name);
+          if (it == time_of.end()) throw Error("a frame the video stage did not take", (images_dir / name).string());
+          sweep_times.push_back(it->second);
+        }
+      }
+      SfmResult sfm_result = run_colmap(images_dir, s.photos.names, dir / "colmap", o.colmap, sweep_times);
       sfm = {{"colmap_first_registered", sfm_result.first_registered},
              {"colmap_retries", sfm_result.retries},
              {"colmap_matched_pairs", sfm_result.matched_pairs},

@@ -25,7 +25,7 @@ void ColmapOptions::check() const {
     throw UsageError("the finer features' contrast threshold must be within 0-1", "colmap options");
   }
   if (!(fold_ratio > 1)) throw UsageError("the fold ratio must be over 1", "colmap options");
-  if (!(fold_min_turn_deg >= 0)) throw UsageError("the fold's least turn must not be negative", "colmap options");
+  if (!(fold_min_turn_deg_s >= 0)) throw UsageError("the fold's least turn must not be negative", "colmap options");
   if (neighbours < 1) throw UsageError("each image needs at least 1 neighbour to match", "colmap options");
   if (!(retry_below >= 0 && retry_below <= 1)) {
     throw UsageError("the registered fraction that triggers a retry must be within 0-1", "colmap options");
@@ -72,32 +72,41 @@ std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours, bool wra
 }
 
 std::optional<CameraJump> sweep_jump(const ColmapModel& model, const std::vector<std::string>& image_names,
-                                     double ratio, double min_turn_deg) {
-  std::map<std::string, Eigen::Quaterniond> rotation;
-  for (const auto& [id, image] : model.images) rotation[image.name] = image.cam_from_world.rotation;
+                                     const std::vector<double>& times, double ratio,
+                                     double min_turn_deg_s) {
+  if (times.size() != image_names.size()) throw Error("a sweep needs one time per image", "sweep_jump");
+  // The viewing direction, not the whole rotation: a phone turned about its own axis (upright
+  // again after passing over the top of the arc) rolls its picture, but its view does not jump.
+  std::map<std::string, Eigen::Vector3d> view;
+  for (const auto& [id, image] : model.images) {
+    view[image.name] = image.cam_from_world.rotation.conjugate() * Eigen::Vector3d::UnitZ();
+  }
   struct Step {
     int from, to;
-    double turn_deg;
+    double turn_deg_s;
   };
   std::vector<Step> steps;
   int last = -1;
   for (int k = 0; k < static_cast<int>(image_names.size()); ++k) {
-    const auto it = rotation.find(image_names[k]);
-    if (it == rotation.end()) continue;
+    const auto it = view.find(image_names[k]);
+    if (it == view.end()) continue;
     if (last >= 0) {
-      const double turn = it->second.angularDistance(rotation.at(image_names[last])) * 180 / std::numbers::pi;
-      steps.push_back({last, k, turn / (k - last)});
+      const Eigen::Vector3d& before = view.at(image_names[last]);
+      const double turn = std::atan2(before.cross(it->second).norm(), before.dot(it->second)) * 180 / std::numbers::pi;
+      // Two frames with one time stamp count as no turn.
+      const double seconds = times[k] - times[last];
+      steps.push_back({last, k, seconds > 0 ? turn / seconds : 0.0});
     }
     last = k;
   }
   if (steps.size() < 2) return std::nullopt;
   std::vector<double> turns;
-  for (const Step& step : steps) turns.push_back(step.turn_deg);
+  for (const Step& step : steps) turns.push_back(step.turn_deg_s);
   std::nth_element(turns.begin(), turns.begin() + turns.size() / 2, turns.end());
   const double median = turns[turns.size() / 2];
   for (const Step& step : steps) {
-    if (step.turn_deg > ratio * median && step.turn_deg > min_turn_deg) {
-      return CameraJump{image_names[step.from], image_names[step.to], step.turn_deg, median};
+    if (step.turn_deg_s > ratio * median && step.turn_deg_s > min_turn_deg_s) {
+      return CameraJump{image_names[step.from], image_names[step.to], step.turn_deg_s, median};
     }
   }
   return std::nullopt;
@@ -107,8 +116,8 @@ namespace {
 
 std::string describe_jump(const CameraJump& jump) {
   char text[256];
-  std::snprintf(text, sizeof text, "the cameras of %s and %s turn by %.0f degrees per frame, the sweep's median is %.1f",
-                jump.from.c_str(), jump.to.c_str(), jump.turn_deg, jump.median_deg);
+  std::snprintf(text, sizeof text, "the view turns at %.0f degrees a second from %s to %s, the sweep's median is %.0f",
+                jump.turn_deg_s, jump.from.c_str(), jump.to.c_str(), jump.median_deg_s);
   return text;
 }
 
@@ -170,8 +179,13 @@ class ColmapSession {
 
 SfmResult run_colmap(const std::filesystem::path& image_folder,
                      const std::vector<std::string>& image_names,
-                     const std::filesystem::path& workspace, const ColmapOptions& options) {
+                     const std::filesystem::path& workspace, const ColmapOptions& options,
+                     const std::vector<double>& sweep_times) {
   options.check();
+  const bool sweep = !sweep_times.empty();
+  if (sweep && sweep_times.size() != image_names.size()) {
+    throw Error("a sweep needs one time per image", image_folder.string());
+  }
   if (image_names.size() < 2) throw Error("COLMAP needs at least 2 images", image_folder.string());
   std::filesystem::create_directories(workspace);
   const auto database = workspace / "database.db";
@@ -220,7 +234,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     return name.find_first_of(" \t\r\n") != std::string::npos;
   });
   // COLMAP's sequential matcher pairs each image with the next `neighbours`, without wrapping.
-  const auto pairs = neighbour_pairs(n, options.neighbours, listable && options.wrap && !options.sweep);
+  const auto pairs = neighbour_pairs(n, options.neighbours, listable && options.wrap && !sweep);
   // Our exact matcher (sift_matching.h: the same matches every run), COLMAP's geometric
   // verification; with a `guide` (a database already matched and verified), guided by its
   // verified geometry, as COLMAP's guided matching does. Names with spaces cannot go in COLMAP's
@@ -303,8 +317,9 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
         continue;
       }
       if (static_cast<int>(model.images.size()) <= result.registered) continue;
-      if (options.sweep) {
-        if (const auto jump = sweep_jump(model, image_names, options.fold_ratio, options.fold_min_turn_deg)) {
+      if (sweep) {
+        if (const auto jump = sweep_jump(model, image_names, sweep_times, options.fold_ratio,
+                                         options.fold_min_turn_deg_s)) {
           log_warning("COLMAP's model of " + std::to_string(model.images.size()) +
                       " frames is folded (" + describe_jump(*jump) + "), passed over");
           ++result.folded;

@@ -59,17 +59,16 @@ struct ColmapOptions {
   ColmapMatcher matcher = ColmapMatcher::kAuto;
   int neighbours = 5;                 // matched on either side of an image in file order
   // The last images matched with the first too: photos of a walk round the hand may close the
-  // circle, and their file order need not start at an end. Never for a `sweep`.
+  // circle, and their file order need not start at an end. Never for a sweep (run_colmap).
   bool wrap = true;
-  // The images are the frames of one sweep in file order (a video's): its ends (palmar and
-  // dorsal on a 180 degree arc) see nothing in common, so they are not matched (that only offers
-  // the mapper wrong pairs to fold the model on), and a model whose cameras jump between
-  // neighbouring frames (sweep_jump, by more than `fold_ratio` times the sweep's median turn) is
-  // folded and passed over: a fold turns half the cameras by 60-130 degrees at once
-  // (BENCHMARKS.md, video), which no hand-held sweep does between two frames.
-  bool sweep = false;
+  // A sweep's model whose view turns faster between two neighbouring frames than `fold_ratio`
+  // times the sweep's median and `fold_min_turn_deg_s` (sweep_jump) is folded and passed over:
+  // a fold turns the views of half the sweep at once (100 degrees a second between two frames
+  // against a median of 15 and at most 34 elsewhere, on a fist's video: BENCHMARKS.md, video),
+  // which no hand-held sweep does; the floor keeps a slow sweep's small median from making
+  // ordinary sway a jump.
   double fold_ratio = 4;
-  double fold_min_turn_deg = 20;  // and by more than this (a slow sweep's median turn is small)
+  double fold_min_turn_deg_s = 20;
   int exhaustive_up_to = 60;          // kAuto: every pair only for at most this many images
   int max_image_size = 1600;          // SIFT on images capped at this many pixels per side
   // SIFT on the images doubled (SiftExtraction.first_octave -1, COLMAP's default) only when
@@ -94,7 +93,7 @@ struct ColmapOptions {
   double finer_peak_threshold = 0.002;
   void check() const;
 };
-HS_DESCRIBE(ColmapOptions, binary, matcher, neighbours, wrap, sweep, fold_ratio, fold_min_turn_deg, exhaustive_up_to, max_image_size, upsample_below, max_features, camera_model, threads, step_timeout_s, retry_below, retries, finer_peak_threshold)
+HS_DESCRIBE(ColmapOptions, binary, matcher, neighbours, wrap, fold_ratio, fold_min_turn_deg_s, exhaustive_up_to, max_image_size, upsample_below, max_features, camera_model, threads, step_timeout_s, retry_below, retries, finer_peak_threshold)
 
 struct SfmResult {
   ColmapModel model;                    // the largest model, in the original images' pixels
@@ -114,23 +113,30 @@ struct SfmResult {
 // 2 * neighbours >= n - 1 (wrapping) or neighbours >= n - 1.
 std::vector<std::pair<int, int>> neighbour_pairs(int n, int neighbours, bool wrap = true);
 
-// Where a sweep's cameras jump: the registered images taken in the order of `image_names`, each
-// neighbouring two's turn (the angle between their rotations) per image between them; the first
-// such turn over `ratio` times the median of them all and over `min_turn_deg`. nullopt when there
+// Where a sweep's view jumps: the registered images taken in the order of `image_names` (taken
+// at `times`, seconds, one per name), each neighbouring two's turn (the angle between their
+// viewing directions: a roll about the view is no jump) per second between them; the first such
+// turn over `ratio` times the median of them all and over `min_turn_deg_s`. nullopt when there
 // is none or fewer than three of the names are registered.
 struct CameraJump {
   std::string from, to;  // image names
-  double turn_deg = 0;   // per image between them
-  double median_deg = 0;
+  double turn_deg_s = 0;
+  double median_deg_s = 0;
 };
 std::optional<CameraJump> sweep_jump(const ColmapModel& model, const std::vector<std::string>& image_names,
-                                     double ratio, double min_turn_deg);
+                                     const std::vector<double>& times, double ratio,
+                                     double min_turn_deg_s);
 
-// `image_names` are file names inside `image_folder`. Throws hs::Error when COLMAP is missing,
-// a step fails or runs past `step_timeout_s`, or no model is produced (naming the jump when
-// every model of a sweep was folded).
+// `image_names` are file names inside `image_folder`. `sweep_times`, when given (one per name,
+// seconds), says the images are the frames of one sweep in that order (a video's): its ends
+// (palmar and dorsal on a 180 degree arc) see nothing in common, so they are not matched (that
+// only offers the mapper wrong pairs to fold the model on), and a folded model is passed over
+// (`fold_ratio`). Throws hs::Error when COLMAP is missing, a step fails or runs past
+// `step_timeout_s`, or no model is produced (naming the jump when every model of a sweep was
+// folded).
 SfmResult run_colmap(const std::filesystem::path& image_folder,
                      const std::vector<std::string>& image_names,
-                     const std::filesystem::path& workspace, const ColmapOptions& options);
+                     const std::filesystem::path& workspace, const ColmapOptions& options,
+                     const std::vector<double>& sweep_times = {});
 
 }  // namespace hs

@@ -107,31 +107,46 @@ TEST(ColmapRunner, SweepJumpFindsAFoldNotTheArc) {
   for (const auto& [id, image] : model.images) names.push_back(image.name);
   std::sort(names.begin(), names.end());
   ASSERT_EQ(names.size(), 24u);
-  EXPECT_FALSE(sweep_jump(model, names, 4, 20)) << "24 views on 180 degrees turn about 7.5 each";
-  // A frame that did not register: its neighbours' turn counts per frame between them.
+  std::vector<double> times;  // a 12-second sweep
+  for (std::size_t k = 0; k < names.size(); ++k) times.push_back(0.5 * k);
+  EXPECT_FALSE(sweep_jump(model, names, times, 4, 20)) << "24 views on 180 degrees: 15 degrees a second";
+  // A frame that did not register: its neighbours' turn counts per second between them.
   std::erase_if(model.images, [](const auto& entry) { return entry.second.name == "view_005.png"; });
-  EXPECT_FALSE(sweep_jump(model, names, 4, 20));
+  EXPECT_FALSE(sweep_jump(model, names, times, 4, 20));
+  // Half the sweep's phone turned upside down (about its own view), as a person filming upright
+  // does over the top of the arc: the picture rolls, the view does not jump.
+  const Eigen::Quaterniond roll(Eigen::AngleAxisd(std::numbers::pi, Eigen::Vector3d::UnitZ()));
+  ColmapModel rolled = model;
+  for (auto& [id, image] : rolled.images) {
+    if (image.name >= "view_012.png") image.cam_from_world.rotation = roll * image.cam_from_world.rotation;
+  }
+  EXPECT_FALSE(sweep_jump(rolled, names, times, 4, 20));
 
-  const Eigen::Quaterniond fold(Eigen::AngleAxisd(110 * std::numbers::pi / 180, Eigen::Vector3d::UnitY()));
+  const Eigen::Quaterniond fold(Eigen::AngleAxisd(110 * std::numbers::pi / 180, Eigen::Vector3d(1, 1, 1).normalized()));
   for (auto& [id, image] : model.images) {
     if (image.name >= "view_012.png") image.cam_from_world.rotation = image.cam_from_world.rotation * fold;
   }
-  const auto jump = sweep_jump(model, names, 4, 20);
+  const auto jump = sweep_jump(model, names, times, 4, 20);
   ASSERT_TRUE(jump);
   EXPECT_EQ(jump->from, "view_011.png");
   EXPECT_EQ(jump->to, "view_012.png");
-  EXPECT_GT(jump->turn_deg, 60);
-  EXPECT_NEAR(jump->median_deg, 7.5, 2.5);
-  EXPECT_FALSE(sweep_jump(model, names, 4, 200)) << "no turn over the least one";
+  EXPECT_GT(jump->turn_deg_s, 120);
+  EXPECT_NEAR(jump->median_deg_s, 15, 5);
+  EXPECT_FALSE(sweep_jump(model, names, times, 4, 500)) << "no turn over the least one";
+  // The same views filmed four times as slowly: the jump is slower, and still found.
+  std::vector<double> slow;
+  for (double t : times) slow.push_back(4 * t);
+  EXPECT_TRUE(sweep_jump(model, names, slow, 4, 20));
 
   // Photos in another order than the sweep's look folded: why only a sweep is checked.
   std::reverse(names.begin() + 6, names.begin() + 18);
-  EXPECT_TRUE(sweep_jump(read_colmap_model(capture_dir() / "truth"), names, 4, 20));
+  EXPECT_TRUE(sweep_jump(read_colmap_model(capture_dir() / "truth"), names, times, 4, 20));
   ColmapModel two;
   for (const auto& [id, image] : model.images) {
     if (two.images.size() < 2) two.images[id] = image;
   }
-  EXPECT_FALSE(sweep_jump(two, names, 4, 0)) << "two frames have one turn: nothing to compare";
+  EXPECT_FALSE(sweep_jump(two, names, times, 4, 0)) << "two frames have one turn: nothing to compare";
+  EXPECT_THROW(sweep_jump(model, names, {1.0}, 4, 20), Error);
 }
 
 TEST(ColmapRunner, MissingBinaryAndTooFewImagesAreClearErrors) {
