@@ -17,24 +17,31 @@
 namespace hs {
 
 void ColmapOptions::check() const {
-  if (max_image_size < 100) throw UsageError("the SIFT image size cap is too small", "--sfm-max-size");
-  if (max_features < 100) throw UsageError("at least 100 SIFT features per image are needed", "--sfm-features");
-  if (exhaustive_up_to < 2) throw UsageError("exhaustive_up_to must be at least 2", "colmap options");
-  if (upsample_below < 0) throw UsageError("the size below which SIFT doubles the images must not be negative", "colmap options");
+  auto fail = [](const std::string& what, const void* field, const std::string& member) {
+    throw OptionError(what, field, "ColmapOptions::" + member);
+  };
+  if (max_image_size < 100) fail("the SIFT image size cap is too small", &max_image_size, "max_image_size");
+  if (max_features < 100) fail("at least 100 SIFT features per image are needed", &max_features, "max_features");
+  if (exhaustive_up_to < 2) fail("exhaustive_up_to must be at least 2", &exhaustive_up_to, "exhaustive_up_to");
+  if (upsample_below < 0) {
+    fail("the size below which SIFT doubles the images must not be negative", &upsample_below, "upsample_below");
+  }
   if (!(finer_peak_threshold >= 0 && finer_peak_threshold < 1)) {
-    throw UsageError("the finer features' contrast threshold must be within 0-1", "colmap options");
+    fail("the finer features' contrast threshold must be within 0-1", &finer_peak_threshold, "finer_peak_threshold");
   }
-  if (!(fold_ratio > 1)) throw UsageError("the fold ratio must be over 1", "colmap options");
-  if (!(fold_min_turn_deg_s >= 0)) throw UsageError("the fold's least turn must not be negative", "colmap options");
-  if (neighbours < 1) throw UsageError("each image needs at least 1 neighbour to match", "colmap options");
+  if (!(fold_ratio > 1)) fail("the fold ratio must be over 1", &fold_ratio, "fold_ratio");
+  if (!(fold_min_turn_deg_s >= 0)) {
+    fail("the fold's least turn must not be negative", &fold_min_turn_deg_s, "fold_min_turn_deg_s");
+  }
+  if (neighbours < 1) fail("each image needs at least 1 neighbour to match", &neighbours, "neighbours");
   if (!(retry_below >= 0 && retry_below <= 1)) {
-    throw UsageError("the registered fraction that triggers a retry must be within 0-1", "colmap options");
+    fail("the registered fraction that triggers a retry must be within 0-1", &retry_below, "retry_below");
   }
-  if (!(step_timeout_s > 0)) throw UsageError("the COLMAP step time limit must be positive", "colmap options");
+  if (!(step_timeout_s > 0)) fail("the COLMAP step time limit must be positive", &step_timeout_s, "step_timeout_s");
   for (const ColmapRetry& retry : retries) {
-    if (retry.min_inliers < 4) throw UsageError("a pose needs at least 4 inliers", "colmap options");
+    if (retry.min_inliers < 4) fail("a pose needs at least 4 inliers", &retry.min_inliers, "retries");
     if (!(retry.min_inlier_ratio > 0 && retry.min_inlier_ratio < 1)) {
-      throw UsageError("a retry's inlier ratio must be within 0-1", "colmap options");
+      fail("a retry's inlier ratio must be within 0-1", &retry.min_inlier_ratio, "retries");
     }
   }
 }
@@ -367,7 +374,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   // Photos not taken in the order of the walk: their neighbours in file order may not overlap.
   // Last, as on a walk the pairs it adds see too little of each other to register a view.
   if (too_few() && options.matcher == ColmapMatcher::kAuto && n <= options.exhaustive_up_to) {
-    report("matching every pair of photos");
+    report("matching every pair of images");
     retry_match(true);
     const fs::path models = workspace / "sparse_all_pairs";
     map(retry_database, models, options.retries.empty() ? nullptr : &options.retries.back());
@@ -380,11 +387,11 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   // the images doubled and with a lower contrast threshold, matched, then matched again guided by
   // that matching's geometry, and mapped with the loosest thresholds.
   if (too_few() && options.finer_peak_threshold > 0) {
-    report("extracting finer features (images doubled, contrast threshold " +
-           std::to_string(options.finer_peak_threshold) + ")");
+    char threshold[32];
+    std::snprintf(threshold, sizeof threshold, "%g", options.finer_peak_threshold);
+    report(std::string("extracting finer features (images doubled, contrast threshold ") + threshold + ")");
     const auto finer = workspace / "database_finer.db";
     const auto finer_guided = workspace / "database_finer_guided.db";
-    for (const auto& old : {finer, finer_guided}) fs::remove(old);
     extract(finer, -1, options.finer_peak_threshold);
     fs::copy_file(finer, finer_guided);
     const bool every = all_first || result.widened;
