@@ -382,8 +382,8 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     result.matched_pairs = n * (n - 1) / 2;
     keep_largest(models);
   }
-  // Last, new features: where a close photo fills the view with skin, SIFT finds a hundred or so
-  // (skin has little contrast), too few to tie that view to its neighbours. Extracted again on
+  // Last, new features: where a close photo fills the view with skin, which has little contrast,
+  // SIFT finds too few features to tie that view to its neighbours. Extracted again on
   // the images doubled and with a lower contrast threshold, matched, then matched again guided by
   // that matching's geometry, and mapped with the loosest thresholds.
   if (too_few() && options.finer_peak_threshold > 0) {

@@ -63,10 +63,9 @@ struct ColmapOptions {
   bool wrap = true;
   // A sweep's model whose view turns faster between two neighbouring frames than `fold_ratio`
   // times the sweep's median and `fold_min_turn_deg_s` (sweep_jump) is folded and passed over:
-  // a fold turns the views of half the sweep at once (100 degrees a second between two frames
-  // against a median of 15 and at most 34 elsewhere, on a fist's video: BENCHMARKS.md, video),
-  // which no hand-held sweep does; the floor keeps a slow sweep's small median from making
-  // ordinary sway a jump.
+  // a fold turns the views of half the sweep at once, several times faster than a hand-held
+  // sweep turns anywhere (BENCHMARKS.md, video); the floor keeps a slow sweep's small median
+  // from making ordinary sway a jump.
   double fold_ratio = 4;
   double fold_min_turn_deg_s = 20;
   int exhaustive_up_to = 60;          // kAuto: every pair only for at most this many images
@@ -87,9 +86,9 @@ struct ColmapOptions {
   double retry_below = 0.9;           // registered fraction that triggers a retry; 0: never
   std::vector<ColmapRetry> retries = {{15, 0.15}, {10, 0.10}};
   // The last retry's SIFT contrast threshold (SiftExtraction.peak_threshold; COLMAP's default is
-  // 0.02 / 3 octave levels = 0.0067), on the images doubled: a close hand-held photo of the palm
-  // gave about 100 features at the default, 1200 at this (BENCHMARKS.md, accuracy). 0: no such
-  // retry.
+  // 0.02 / 3 octave levels = 0.0067), on the images doubled: at the default a close photo that
+  // the palm fills gives too few features to tie it to its neighbours (BENCHMARKS.md,
+  // accuracy). 0: no such retry.
   double finer_peak_threshold = 0.002;
   void check() const;
 };

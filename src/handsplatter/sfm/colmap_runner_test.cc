@@ -209,7 +209,7 @@ TEST(ColmapRunner, TooFewRegisteredRetriesAndKeepsTheLargerModel) {
   };
   const auto default_rows = features("database.db");
   const auto finer_rows = features("database_finer.db");
-  EXPECT_GT(finer_rows.at("view_faint.png"), 10 * default_rows.at("view_faint.png"));  // 34 -> 1809 here
+  EXPECT_GT(finer_rows.at("view_faint.png"), 10 * default_rows.at("view_faint.png"));
   // Every earlier mapping left it out (the finer retry ran: fewer than 9 registered), the finer
   // features register it.
   EXPECT_EQ(result.registered, 9);
