@@ -94,17 +94,19 @@ std::optional<CameraJump> sweep_jump(const ColmapModel& model, const std::vector
   };
   std::vector<Step> steps;
   int last = -1;
+  const Eigen::Vector3d* before = nullptr;
   for (int k = 0; k < static_cast<int>(image_names.size()); ++k) {
     const auto it = view.find(image_names[k]);
     if (it == view.end()) continue;
-    if (last >= 0) {
-      const Eigen::Vector3d& before = view.at(image_names[last]);
-      const double turn = std::atan2(before.cross(it->second).norm(), before.dot(it->second)) * 180 / std::numbers::pi;
+    const Eigen::Vector3d& now = it->second;
+    if (before) {
+      const double turn = std::atan2(before->cross(now).norm(), before->dot(now)) * 180 / std::numbers::pi;
       // Two frames with one time stamp count as no turn.
       const double seconds = times[k] - times[last];
       steps.push_back({last, k, seconds > 0 ? turn / seconds : 0.0});
     }
     last = k;
+    before = &now;
   }
   if (steps.size() < 2) return std::nullopt;
   std::vector<double> turns;
@@ -343,6 +345,8 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
   result.first_registered = result.registered;
   result.matched_pairs = all_first ? n * (n - 1) / 2 : static_cast<int>(pairs.size());
   auto too_few = [&] { return result.registered < options.retry_below * result.total; };
+  // The last resorts map with the loosest of the retries' thresholds.
+  const ColmapRetry* loosest = options.retries.empty() ? nullptr : &options.retries.back();
   auto report = [&](const std::string& next) {
     log_warning("COLMAP registered " + std::to_string(result.registered) + " of " +
                 std::to_string(result.total) + " images; " + next);
@@ -372,12 +376,13 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     keep_largest(models);
   }
   // Photos not taken in the order of the walk: their neighbours in file order may not overlap.
-  // Last, as on a walk the pairs it adds see too little of each other to register a view.
+  // After the retries, as on a walk the pairs it adds see too little of each other to register a
+  // view.
   if (too_few() && options.matcher == ColmapMatcher::kAuto && n <= options.exhaustive_up_to) {
     report("matching every pair of images");
     retry_match(true);
     const fs::path models = workspace / "sparse_all_pairs";
-    map(retry_database, models, options.retries.empty() ? nullptr : &options.retries.back());
+    map(retry_database, models, loosest);
     result.widened = true;
     result.matched_pairs = n * (n - 1) / 2;
     keep_largest(models);
@@ -398,7 +403,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     if (listable) match(finer, every, {});
     match(finer_guided, every, finer);
     const fs::path models = workspace / "sparse_finer";
-    map(finer_guided, models, options.retries.empty() ? nullptr : &options.retries.back());
+    map(finer_guided, models, loosest);
     ++result.retries;
     result.finer = true;
     keep_largest(models);

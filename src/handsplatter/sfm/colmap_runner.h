@@ -128,9 +128,9 @@ std::optional<CameraJump> sweep_jump(const ColmapModel& model, const std::vector
 
 // `image_names` are file names inside `image_folder`. `sweep_times`, when given (one per name,
 // seconds), says the images are the frames of one sweep in that order (a video's): its ends
-// (palmar and dorsal on a 180 degree arc) see nothing in common, so they are not matched (that
-// only offers the mapper wrong pairs to fold the model on), and a folded model is passed over
-// (`fold_ratio`). Throws hs::Error when COLMAP is missing, a step fails or runs past
+// (palmar and dorsal on a 180 degree arc) see nothing in common, so the neighbour pairs do not
+// wrap round (that only offers the mapper wrong pairs to fold the model on; the every-pair and
+// finer retries, last resorts, do match them), and a folded model is passed over (`fold_ratio`). Throws hs::Error when COLMAP is missing, a step fails or runs past
 // `step_timeout_s`, or no model is produced (naming the jump when every model of a sweep was
 // folded).
 SfmResult run_colmap(const std::filesystem::path& image_folder,
