@@ -1,9 +1,13 @@
 // bench_rescore OUT WORKSPACE... [--methods T+R,...] [--no-offsets] [--loss-sigmas K]
-//                                [--max-interval DEG] [--true-landmarks COHORT] [--set PATH=VALUE]...
+//                                [--max-interval DEG] [--true-landmarks COHORT] [--drop-occluded COHORT]
+//                                [--set PATH=VALUE]...
 // (--set: any member of JointEstimationOptions by its path, e.g. robust.inlier_threshold_px=8)
 // --true-landmarks: every view's landmarks replaced by the true joint centres projected there
 // (COHORT/SUBJECT/truth/landmarks2d.json; a view with a point behind its camera gets none), with
 // the workspace's own cameras: what the joint step would measure from a perfect landmark model.
+// --drop-occluded COHORT: the workspace's own landmarks, less every finger landmark that the
+// truth marks hidden in a view: what the fit would measure if it knew which detections are
+// guesses at a hidden joint.
 //
 // Re-runs only the joints and angles of finished `measure` workspaces with this build's code,
 // per method (triangulation+refinement, each under both angle definitions), without writing
@@ -13,6 +17,7 @@
 // OUT/handfit.csv (per subject: the hand fit's residual spread, outliers, offsets, median width). Score them
 // with `handsplatter agreement --reference COHORT/truth_angles.csv --measured OUT/M.csv`.
 #include <algorithm>
+#include <array>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -33,30 +38,59 @@
 
 namespace {
 
-// The workspace's views given the true joint centres as their landmarks (see the file comment).
-void use_true_landmarks(const std::filesystem::path& cohort, hs::WorkspaceSubject& s) {
+// COHORT/SUBJECT/truth/landmarks2d.json's views by image stem.
+std::map<std::string, hs::TrueViewLandmarks> true_views(const std::filesystem::path& cohort,
+                                                        const hs::WorkspaceSubject& s) {
   std::map<std::string, hs::TrueViewLandmarks> by_view;
   for (auto& v : hs::read_true_landmarks(cohort / s.name / "truth" / "landmarks2d.json")) {
     by_view[std::filesystem::path(v.image).stem().string()] = std::move(v);
   }
+  return by_view;
+}
+
+// The truth of the workspace's view `v`: hs::Error naming the cohort's subject when it has none.
+const hs::TrueViewLandmarks& true_view(const std::map<std::string, hs::TrueViewLandmarks>& by_view,
+                                       const std::filesystem::path& cohort, const hs::WorkspaceSubject& s,
+                                       std::size_t v) {
+  const std::string name = std::filesystem::path(s.inputs.registered.names[v]).stem().string();
+  const auto truth = by_view.find(name);
+  if (truth == by_view.end()) throw hs::Error("no true landmarks for view " + name, (cohort / s.name).string());
+  return truth->second;
+}
+
+// The workspace's views given the true joint centres as their landmarks (see the file comment).
+void use_true_landmarks(const std::filesystem::path& cohort, hs::WorkspaceSubject& s) {
+  const auto by_view = true_views(cohort, s);
   hs::JointInputs& in = s.inputs;
   for (std::size_t v = 0; v < in.landmarks.size(); ++v) {
-    const std::string name = std::filesystem::path(in.registered.names[v]).stem().string();
-    const auto truth = by_view.find(name);
-    if (truth == by_view.end()) {
-      throw hs::Error("no true landmarks for view " + name, (cohort / s.name).string());
-    }
+    const auto& pixels = true_view(by_view, cohort, s, v).pixels;
     hs::ViewLandmarks& view = in.landmarks[v];
     view.source = hs::LandmarkSource::kNone;
-    const auto& pixels = truth->second.pixels;
     if (!std::all_of(pixels.begin(), pixels.end(), [](const auto& p) { return p.has_value(); })) continue;
     view.source = hs::LandmarkSource::kDetected;
     view.hand.presence = 1.f;
     for (int l = 0; l < hs::kNumLandmarks; ++l) {
-      view.hand.landmarks[l].x() = static_cast<float>(truth->second.pixels[l]->x() / in.image_width[v]);
-      view.hand.landmarks[l].y() = static_cast<float>(truth->second.pixels[l]->y() / in.image_height[v]);
+      view.hand.landmarks[l].x() = static_cast<float>(pixels[l]->x() / in.image_width[v]);
+      view.hand.landmarks[l].y() = static_cast<float>(pixels[l]->y() / in.image_height[v]);
     }
   }
+}
+
+// The workspace's own detections less those of a finger landmark that the truth marks hidden in
+// that view (see the file comment). The palm's six stay: the fit starts from them, and the truth
+// calls a knuckle hidden from every palmar view (palm skin lies over it).
+std::array<std::vector<hs::LandmarkObservation>, 21> visible_observations(const std::filesystem::path& cohort,
+                                                                          const hs::WorkspaceSubject& s) {
+  const auto by_view = true_views(cohort, s);
+  auto all = hs::observations_by_landmark(hs::view_observations(s.inputs));
+  constexpr std::array<int, 6> kPalm = {0, 1, 5, 9, 13, 17};
+  for (int l = 0; l < hs::kNumLandmarks; ++l) {
+    if (std::find(kPalm.begin(), kPalm.end(), l) != kPalm.end()) continue;
+    std::erase_if(all[l], [&](const hs::LandmarkObservation& o) {
+      return true_view(by_view, cohort, s, static_cast<std::size_t>(o.view)).occluded[l];
+    });
+  }
+  return all;
 }
 
 int run(int argc, char** argv) {
@@ -65,7 +99,7 @@ int run(int argc, char** argv) {
   hs::JointEstimationOptions options;
   std::vector<std::filesystem::path> workspaces;
   std::vector<std::string> settings;  // --set PATH=VALUE on JointEstimationOptions, after the rest
-  std::filesystem::path out, true_landmarks;
+  std::filesystem::path out, true_landmarks, drop_occluded;
   for (std::size_t i = 0; i < args.size(); ++i) {
     auto value = [&]() -> const std::string& {
       if (i + 1 >= args.size()) throw hs::UsageError("needs a value", args[i]);
@@ -83,12 +117,14 @@ int run(int argc, char** argv) {
     else if (args[i] == "--max-interval") options.handfit.max_interval_deg = std::stod(value());
     else if (args[i] == "--set") settings.push_back(value());
     else if (args[i] == "--true-landmarks") true_landmarks = value();
+    else if (args[i] == "--drop-occluded") drop_occluded = value();
     else if (out.empty()) out = args[i];
     else workspaces.push_back(args[i]);
   }
   if (out.empty() || workspaces.empty()) {
     std::fprintf(stderr, "usage: bench_rescore OUT WORKSPACE... [--methods T+R,...] [--no-offsets] [--masks] [--cloud] "
-                         "[--loss-sigmas K] [--max-interval DEG] [--true-landmarks COHORT] [--set PATH=VALUE]...\n");
+                         "[--loss-sigmas K] [--max-interval DEG] [--true-landmarks COHORT] [--drop-occluded COHORT] "
+                         "[--set PATH=VALUE]...\n");
     return 2;
   }
   hs::set_options(options, settings);
@@ -104,7 +140,11 @@ int run(int argc, char** argv) {
     for (const hs::EstimationMethod& m : methods) {
       const auto start = std::chrono::steady_clock::now();
       const hs::HandEstimate estimate =
-          hs::estimate_from_inputs(s.inputs, m.triangulation, m.refinement, field.get(), s.hand, options);
+          drop_occluded.empty()
+              ? hs::estimate_from_inputs(s.inputs, m.triangulation, m.refinement, field.get(), s.hand, options)
+              : hs::estimate_hand(m.triangulation, m.refinement, s.inputs.registered.views,
+                                  visible_observations(drop_occluded, s), s.inputs.masks, s.inputs.hand_points,
+                                  field.get(), s.hand, options);
       const double seconds =
           std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
       for (auto d : {hs::AngleDefinition::kAnatomical, hs::AngleDefinition::kPaper}) {
