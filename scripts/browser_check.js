@@ -3,8 +3,9 @@
 // (on a pipe: no extra packages). Opens PAGE, fails on any console error or uncaught exception,
 // saves OUT/NAME.png of the whole page; with --expect-3d also checks that the 3-D view's canvas
 // (#hand3d) drew something other than its background, drags across it, checks the picture
-// changed, ticks the splats box where there is one and checks the picture changed again, and
-// saves OUT/NAME-3d-before.png, OUT/NAME-3d-after.png (and OUT/NAME-3d-splats.png).
+// changed, checks that no two of its labels cover each other (before and after the drag), ticks
+// the splats box where there is one and checks the picture changed again, and saves
+// OUT/NAME-3d-before.png, OUT/NAME-3d-after.png (and OUT/NAME-3d-splats.png).
 //
 //   node scripts/browser_check.js PAGE.html OUT NAME [--expect-3d]
 //
@@ -133,6 +134,18 @@ async function main() {
       const rect2 = await evaluate(`(() => { const r = document.getElementById('hand3d').getBoundingClientRect(); return {x: r.left, y: r.top, width: r.width, height: r.height, sx: window.scrollX, sy: window.scrollY}; })()`);
       const clip = { x: rect2.x + rect2.sx, y: rect2.y + rect2.sy, width: rect2.width, height: rect2.height };
       const first = await evaluate(sample);
+      // Pairs of shown labels whose boxes intersect: each must stay readable.
+      const overlapping = `(() => {
+        const r = Array.from(document.querySelectorAll('.hand3d-label'))
+          .filter((e) => e.style.display !== 'none').map((e) => e.getBoundingClientRect());
+        let n = 0;
+        for (let i = 0; i < r.length; i++) for (let j = i + 1; j < r.length; j++) {
+          if (r[i].left < r[j].right - 0.5 && r[j].left < r[i].right - 0.5 &&
+              r[i].top < r[j].bottom - 0.5 && r[j].top < r[i].bottom - 0.5) n++;
+        }
+        return n;
+      })()`;
+      const overlaps = { before: await evaluate(overlapping) };
       await shot(`${name}-3d-before.png`, clip);
       const cx = rect2.x + rect2.width / 2, cy = rect2.y + rect2.height / 2;
       await s('Input.dispatchMouseEvent', { type: 'mouseMoved', x: cx, y: cy });
@@ -144,6 +157,7 @@ async function main() {
       await s('Input.dispatchMouseEvent', { type: 'mouseReleased', x: cx + 160, y: cy + 40, button: 'left', buttons: 0, clickCount: 1 });
       await sleep(400);
       const second = await evaluate(sample);
+      overlaps.after = await evaluate(overlapping);
       await shot(`${name}-3d-after.png`, clip);
       report.canvas = { pixels: first.pixels, drawn: first.drawn, changed_by_drag: second.changed };
       // The splats, where the page offers them: tick the box, let them load and sort.
@@ -158,6 +172,10 @@ async function main() {
         if (third.changed < 0.001 * first.pixels) errors.push(`ticking splats changed nothing (${third.changed} pixels)`);
       }
       report.labels = await evaluate(`document.querySelectorAll('.hand3d-label').length`);
+      report.labels_overlapping = Math.max(overlaps.before, overlaps.after);
+      if (report.labels_overlapping > 0) {
+        errors.push(`${report.labels_overlapping} pairs of the 3-D view's labels cover each other`);
+      }
       if (first.drawn < 0.002 * first.pixels) errors.push(`the 3-D canvas is blank (${first.drawn} pixels drawn)`);
       if (second.changed < 0.001 * first.pixels) errors.push(`dragging did not turn the hand (${second.changed} pixels changed)`);
     }

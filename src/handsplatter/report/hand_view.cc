@@ -51,7 +51,11 @@ constexpr const char* kViewer = R"JS(
   renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
   const scene = new THREE.Scene();
   scene.background = new THREE.Color(0xffffff);
+  // `hand` turns about the middle of the joints; `content` holds the drawing, moved so that
+  // middle is the origin.
   const hand = new THREE.Group();
+  const content = new THREE.Group();
+  hand.add(content);
   scene.add(hand);
   const unit = data.length / 1000;  // the data's integers are thousandths of the hand's length
   // The carved cloud as opaque points (the clearer picture of the hand's shape), or on request
@@ -71,7 +75,7 @@ constexpr const char* kViewer = R"JS(
     g.setAttribute('position', new THREE.BufferAttribute(position, 3));
     g.setAttribute('color', new THREE.BufferAttribute(colour, 3));
     cloudPoints = new THREE.Points(g, new THREE.PointsMaterial({size: data.length * 0.012, vertexColors: true}));
-    hand.add(cloudPoints);
+    content.add(cloudPoints);
   }
   const GS = window['Gaussian Splats 3D'];
   let splatViewer = null;
@@ -82,7 +86,7 @@ constexpr const char* kViewer = R"JS(
       const bytes = new Uint8Array(raw.length);
       for (let i = 0; i < raw.length; i++) bytes[i] = raw.charCodeAt(i);
       splatViewer = new GS.DropInViewer({gpuAcceleratedSort: false, sharedMemoryForWorkers: false});
-      hand.add(splatViewer);
+      content.add(splatViewer);
       splatViewer.addSplatScene(URL.createObjectURL(new Blob([bytes])),
           {format: GS.SceneFormat.Splat, showLoadingUI: false, progressiveLoad: false})
         .then(redraw, function (e) { console.error('the 3-D view could not load the splats: ' + e); });
@@ -106,7 +110,7 @@ constexpr const char* kViewer = R"JS(
   const skeleton = new THREE.LineSegments(new THREE.BufferGeometry().setFromPoints(bones),
                                           new THREE.LineBasicMaterial({color: 0x1a5fd0, depthTest: false}));
   skeleton.renderOrder = 1000;
-  hand.add(skeleton);
+  content.add(skeleton);
   const ball = new THREE.SphereGeometry(data.length * 0.018, 12, 8);
   const ok = new THREE.MeshBasicMaterial({color: 0x1a5fd0, depthTest: false});
   const bad = new THREE.MeshBasicMaterial({color: 0xcc2222, depthTest: false});
@@ -117,14 +121,18 @@ constexpr const char* kViewer = R"JS(
     const m = new THREE.Mesh(ball, excluded[i] ? bad : ok);
     m.renderOrder = 1001;
     m.position.copy(p);
-    hand.add(m);
+    content.add(m);
   });
   const labels = data.labels.filter(function (l) { return joint[l.landmark]; }).map(function (l) {
     const div = document.createElement('div');
     div.className = 'hand3d-label' + (l.ok ? '' : ' excluded');
     div.textContent = l.text;
+    // A label pushed away from its joint keeps a line to it (under the label).
+    const leader = document.createElement('div');
+    leader.className = 'hand3d-leader';
+    box.appendChild(leader);
     box.appendChild(div);
-    return {div: div, at: joint[l.landmark]};
+    return {div: div, leader: leader, at: joint[l.landmark]};
   });
 
   const camera = new THREE.PerspectiveCamera(35, 1, data.length * 0.05, data.length * 50);
@@ -143,7 +151,22 @@ constexpr const char* kViewer = R"JS(
       toward = normal.multiplyScalar(0.85).addScaledVector(across, 0.5).normalize();
     }
   }
-  let distance = data.length * 2.4;
+  // Looking at the middle of the joints' box, near enough that they fill the view's height: a
+  // fist is half an open hand's size.
+  const bounds = new THREE.Box3();
+  joint.forEach(function (p) { if (p) bounds.expandByPoint(p); });
+  const centre = bounds.isEmpty() ? new THREE.Vector3() : bounds.getCenter(new THREE.Vector3());
+  content.position.copy(centre).negate();
+  let reach = 0, count = 0;
+  const mean = new THREE.Vector3();
+  joint.forEach(function (p) {
+    if (!p) return;
+    reach = Math.max(reach, p.distanceTo(centre));
+    mean.add(p);
+    ++count;
+  });
+  if (count > 0) mean.divideScalar(count).sub(centre);
+  let distance = reach > 0 ? 1.3 * reach / Math.sin(camera.fov / 2 * Math.PI / 180) : data.length * 2.4;
   const first = {q: hand.quaternion.clone(), distance: distance};
   function place() {
     camera.position.copy(toward).multiplyScalar(distance);
@@ -158,16 +181,45 @@ constexpr const char* kViewer = R"JS(
     camera.updateProjectionMatrix();
     place();
     renderer.render(scene, camera);
-    // Each label on the side of its joint away from the hand's middle, so they fan out.
-    const middle = new THREE.Vector3().project(camera);
-    labels.forEach(function (l) {
-      spot.copy(l.at).applyQuaternion(hand.quaternion).project(camera);
+    // Each label on the side of its joint away from the joints' mean, so they fan out; one
+    // that would cover a label already placed moves down past it (top to bottom), so every
+    // label stays readable however tightly the joints crowd, as in a fist.
+    const middle = mean.clone().applyQuaternion(hand.quaternion).project(camera);
+    const placed = [];
+    labels.map(function (l) {
+      spot.copy(l.at).sub(centre).applyQuaternion(hand.quaternion).project(camera);
       const visible = spot.z < 1 && Math.abs(spot.x) < 1.1 && Math.abs(spot.y) < 1.1;
       l.div.style.display = visible ? '' : 'none';
-      const x = (spot.x + 1) / 2 * w, left = spot.x < middle.x;
-      l.div.style.left = left ? '' : (x + 9) + 'px';
-      l.div.style.right = left ? (w - x + 9) + 'px' : '';
-      l.div.style.top = ((1 - spot.y) / 2 * h - 9) + 'px';
+      return {l: l, visible: visible, x: (spot.x + 1) / 2 * w, y: (1 - spot.y) / 2 * h, left: spot.x < middle.x};
+    }).sort(function (a, b) { return a.y - b.y; }).forEach(function (p) {
+      const l = p.l;
+      l.leader.style.display = 'none';
+      if (!p.visible) return;
+      const width = l.div.offsetWidth, height = l.div.offsetHeight;
+      const x0 = p.left ? p.x - 9 - width : p.x + 9;
+      let top = p.y - height / 2;
+      for (let moved = true; moved;) {
+        moved = false;
+        placed.forEach(function (q) {
+          if (x0 < q.x1 && q.x0 < x0 + width && top < q.y1 && q.y0 < top + height) {
+            top = q.y1 + 1;
+            moved = true;
+          }
+        });
+      }
+      placed.push({x0: x0, x1: x0 + width, y0: top, y1: top + height});
+      l.div.style.left = x0 + 'px';
+      l.div.style.right = '';
+      l.div.style.top = top + 'px';
+      const ex = p.left ? x0 + width : x0, ey = top + height / 2;
+      const dx = ex - p.x, dy = ey - p.y, length = Math.hypot(dx, dy);
+      if (Math.abs(dy) > 3) {
+        l.leader.style.display = '';
+        l.leader.style.left = p.x + 'px';
+        l.leader.style.top = p.y + 'px';
+        l.leader.style.width = length + 'px';
+        l.leader.style.transform = 'rotate(' + Math.atan2(dy, dx) + 'rad)';
+      }
     });
   }
   // Drawn on demand; for a second after each change, since the splats are sorted by depth in a

@@ -30,6 +30,8 @@ pre { background: #f5f5f5; padding: 0.6em; overflow-x: auto; font-size: 0.85em; 
 .hand3d-label { position: absolute; font-size: 0.8em; background: rgba(255,255,255,0.85);
   padding: 0 0.25em; border-radius: 3px; pointer-events: none; white-space: nowrap; }
 .hand3d-label.excluded { color: #a00; }
+.hand3d-leader { position: absolute; height: 0; border-top: 1px solid #999; transform-origin: 0 0;
+  pointer-events: none; }
 .hand3d-toggle { position: absolute; top: 0.5em; right: 0.7em; font-size: 0.85em; background: #fff; }
 )";
 
