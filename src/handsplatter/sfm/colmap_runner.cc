@@ -234,6 +234,7 @@ SfmResult run_colmap(const std::filesystem::path& image_folder,
     }
     colmap.step("feature_extractor", args);
     number_images_by_name(db);
+    blank_edge_descriptors(db);
   };
   extract(database, first_octave, 0);
   const int n = static_cast<int>(image_names.size());

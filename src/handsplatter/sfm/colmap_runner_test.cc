@@ -8,6 +8,7 @@
 
 #include <algorithm>
 #include <fstream>
+#include <iterator>
 #include <map>
 #include <numbers>
 #include <set>
@@ -62,17 +63,22 @@ TEST(ColmapRunner, RegistersTheCaptureWithTheTrueCameraCentres) {
   EXPECT_LT(error.max_centre_error, 0.02 * extent) << "worst centre error " << error.max_centre_error << " mm over " << extent;
   EXPECT_LT(error.max_rotation_deg, 1.0);
 
-  // The same photos again, in a fresh workspace: the same poses to far below what COLMAP's own
-  // randomised matching moved them by (0.3% of the radius, 0.2-0.4 degrees). Not to the byte:
-  // under load even COLMAP's multi-threaded feature extraction can differ a little
-  // (BENCHMARKS.md, repeatability).
+  // The same photos again, in a fresh workspace: the same model to the byte, however loaded the
+  // machine (our matcher, one-thread verification and bundle adjustment, images numbered by
+  // name, the descriptors COLMAP computes from past an image's last row blanked).
   const auto again = std::filesystem::temp_directory_path() / "hs_colmap_runner_test_ws_again";
   std::filesystem::remove_all(again);
   const SfmResult repeat = run_colmap(images, before, again, ColmapOptions{});
   EXPECT_EQ(repeat.registered, result.registered);
-  const PoseErrorReport drift = compare_poses(repeat.model, result.model);
-  EXPECT_LT(drift.max_centre_error * error.scale, 0.001 * extent) << drift.max_centre_error;
-  EXPECT_LT(drift.max_rotation_deg, 0.05);
+  auto bytes = [](const std::filesystem::path& file) {
+    std::ifstream in(file, std::ios::binary);
+    return std::string(std::istreambuf_iterator<char>(in), {});
+  };
+  for (const char* file : {"cameras", "images", "points3D"}) {
+    const std::string first = bytes(result.model_folder / (std::string(file) + ".bin"));
+    EXPECT_FALSE(first.empty()) << file;
+    EXPECT_TRUE(first == bytes(repeat.model_folder / (std::string(file) + ".bin"))) << file << " differs";
+  }
   std::filesystem::remove_all(again);
 }
 

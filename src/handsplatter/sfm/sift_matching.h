@@ -10,8 +10,8 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstddef>
 #include <cstdint>
-#include <Eigen/Core>
 #include <filesystem>
 #include <functional>
 #include <string>
@@ -48,6 +48,16 @@ std::vector<std::pair<int, int>> match_sift_guided(const SiftDescriptors& a, con
 // numbers. Renumbers them 1..n in name order, keypoints and descriptors with them. For a database
 // without matches yet; hs::Error naming the database otherwise or when it cannot be changed.
 void number_images_by_name(const std::filesystem::path& database);
+
+// COLMAP 3.8's CPU extraction computes the descriptor of a keypoint on an image's last rows
+// partly from memory past the image: the same photo gives a different descriptor on every run
+// (measured: only keypoints within 2.5 px of the bottom edge, at most 0.42 of their scale from
+// it), and a different descriptor can change a match and with it the poses. Sets to zero, which
+// matches nothing, the descriptor of every keypoint nearer an edge of its image than
+// max(kEdgeMarginPx, its scale). Returns how many. For a database without matches yet; hs::Error
+// naming the database when it cannot be read or changed.
+inline constexpr double kEdgeMarginPx = 3;
+std::size_t blank_edge_descriptors(const std::filesystem::path& database);
 
 // Every image's descriptors in a COLMAP database, by image name. hs::Error naming the database
 // when it cannot be read or a descriptor blob does not fit its rows and columns.

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <array>
 #include <cmath>
 #include <numbers>
 #include <fstream>
@@ -194,6 +195,50 @@ TEST_F(SiftDatabase, ImagesAreNumberedByNameWithTheirFeatures) {
   sqlite3_finalize(s);
   exec("INSERT INTO matches VALUES (1, 0, 2, NULL)");
   EXPECT_THROW(number_images_by_name(path_), Error);
+}
+
+TEST_F(SiftDatabase, DescriptorsAtTheImagesEdgesAreBlanked) {
+  exec("CREATE TABLE cameras (camera_id INTEGER PRIMARY KEY, model INTEGER, width INTEGER, height INTEGER, "
+       "params BLOB, prior_focal_length INTEGER)");
+  exec("INSERT INTO cameras VALUES (1, 2, 100, 80, NULL, 0)");
+  const SiftDescriptors d = random_descriptors(6, 13);
+  add(1, "a.png", d);
+  // x, y and an affine shape of scale s turned by 30 degrees: (s cos, -s sin, s sin, s cos).
+  auto keypoint = [](float x, float y, float s) {
+    const float c = s * std::cos(0.5236f), n = s * std::sin(0.5236f);
+    return std::array<float, 6>{x, y, c, -n, n, c};
+  };
+  const std::vector<std::array<float, 6>> points = {
+      keypoint(50, 40, 2),    // inside
+      keypoint(50, 79.4f, 2), // on the last row
+      keypoint(1.5f, 40, 1),  // on the first column
+      keypoint(50, 75, 6),    // 5 px from the bottom: nearer than its scale
+      keypoint(50, 70, 2),    // 10 px from it: kept
+      keypoint(97.5f, 2.5f, 1)};  // in a corner
+  sqlite3_stmt* s = nullptr;
+  ASSERT_EQ(sqlite3_prepare_v2(db_, "INSERT INTO keypoints VALUES (1, 6, 6, ?)", -1, &s, nullptr), SQLITE_OK);
+  sqlite3_bind_blob(s, 1, points.data(), static_cast<int>(points.size() * sizeof(points[0])), SQLITE_TRANSIENT);
+  ASSERT_EQ(sqlite3_step(s), SQLITE_DONE);
+  sqlite3_finalize(s);
+  EXPECT_EQ(blank_edge_descriptors(path_), 4u);
+  const SiftDescriptors after = read_sift_descriptors(path_).front().second;
+  for (int r : {1, 2, 3, 5}) EXPECT_TRUE((after.row(r).array() == 0).all()) << "row " << r;
+  EXPECT_EQ(after.row(0), d.row(0));
+  EXPECT_EQ(after.row(4), d.row(4));
+  // A blank descriptor matches nothing, itself included.
+  EXPECT_EQ(match_sift(after, after, {}).size(), 2u);
+  EXPECT_EQ(blank_edge_descriptors(path_), 4u) << "the same rows again";
+  EXPECT_EQ(read_sift_descriptors(path_).front().second, after);
+
+  exec("UPDATE keypoints SET rows = 7");  // 7 x 6 claimed for 6 rows' floats
+  try {
+    blank_edge_descriptors(path_);
+    FAIL();
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("keypoints of image 'a.png'"), std::string::npos) << e.what();
+    EXPECT_EQ(e.where(), path_.string());
+  }
+  EXPECT_EQ(read_sift_descriptors(path_).front().second, after) << "nothing changed by the failed call";
 }
 
 TEST_F(SiftDatabase, BrokenDatabasesAreErrorsNamingThem) {
