@@ -196,31 +196,26 @@ TEST(Models, EveryLayerMatchesTheReferenceExecutor) {
 }
 
 TEST(Interpreter, RepeatedInvokeAndThreadCountsGiveTheSameOutputs) {
-  const Model model = Model::load(asset_path("palm_detection_lite.tflite"));
   const cv::Mat rgb = read_image_rgb(kShared + "hand_640x427.jpg");
-  std::vector<std::vector<float>> runs;
-  for (const int threads : {1, 2, 3}) {
-    Interpreter interpreter(model, threads);
-    interpreter.prepare();
-    fill_crop(rgb, {{320, 213.5}, 640, 0.0}, interpreter.input(0));
-    for (int repeat = 0; repeat < 2; ++repeat) {
-      interpreter.invoke();
-      const auto out = interpreter.output(0).data;
-      runs.emplace_back(out.begin(), out.end());
+  for (const char* name : {"palm_detection_lite.tflite", "hand_landmark_full.tflite"}) {
+    SCOPED_TRACE(name);
+    const Model model = Model::load(asset_path(name));
+    std::vector<std::vector<float>> runs;
+    for (const int threads : {1, 2, 3}) {
+      Interpreter interpreter(model, threads);
+      interpreter.prepare();
+      fill_crop(rgb, {{320, 213.5}, 640, 0.0}, interpreter.input(0));
+      for (int repeat = 0; repeat < 2; ++repeat) {
+        interpreter.invoke();
+        const auto out = interpreter.output(0).data;
+        runs.emplace_back(out.begin(), out.end());
+      }
     }
+    // Threads take whole tiles of a fixed size (ops/conv_2d.cc), so the sums run in the same
+    // order on any number of them: the same floats, not merely close ones.
+    for (std::size_t r = 2; r < runs.size(); ++r) EXPECT_EQ(runs[r], runs[0]) << "run " << r;
+    EXPECT_EQ(runs[1], runs[0]) << "a second invoke() on the same input changed the result";
   }
-  for (std::size_t r = 1; r < runs.size(); ++r) {
-    ASSERT_EQ(runs[r].size(), runs[0].size());
-    // Rows are split between threads but each output value is computed by the same code on the
-    // same data whatever the split, except that Eigen may block a GEMM differently for a
-    // different row count; that reorders sums of ~1000 terms, hence a relative 1e-4.
-    double worst = 0;
-    for (std::size_t i = 0; i < runs[0].size(); ++i) {
-      worst = std::max(worst, std::fabs(runs[r][i] - runs[0][i]) / (1.0 + std::fabs(runs[0][i])));
-    }
-    EXPECT_LT(worst, 1e-4) << "run " << r;
-  }
-  EXPECT_EQ(runs[1], runs[0]) << "a second invoke() on the same input changed the result";
 }
 
 TEST(Interpreter, ObserverSeesEveryExecutedOpInOrder) {

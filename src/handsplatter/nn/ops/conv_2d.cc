@@ -80,6 +80,17 @@ void im2col_row(const ConvShape& s, const float* input, std::size_t p, float* ro
   }
 }
 
+// An op's work is cut into at most kTiles tiles (fewer where a tile would hold under
+// kMinTile pixels or 16 filters): few enough that each GEMM is big, enough for any thread
+// count up to kTiles to share them evenly.
+constexpr std::size_t kTiles = 8, kMinTile = 32;
+
+// [0, n) in `tiles` near-equal tiles of whole `unit`s: the tile size.
+std::size_t tile_size(std::size_t n, std::size_t tiles, std::size_t unit) {
+  const std::size_t size = (n + tiles - 1) / tiles;
+  return (size + unit - 1) / unit * unit;
+}
+
 void eval(const Node& node, const EvalContext& context) {
   const ConvShape s = conv_shape(node);
   const Clamp clamp = activation_clamp(node, node.options().activation);
@@ -90,35 +101,46 @@ void eval(const Node& node, const EvalContext& context) {
   const Eigen::Index k = static_cast<Eigen::Index>(s.kh) * s.kw * s.c;
   const Eigen::Map<const RowMatrix> filter(node.input(1).data, s.o, k);
   const double work = static_cast<double>(pixels) * k * s.o;
-  // Each thread's GEMM packs all of the operand it does not split. With fewer pixels than
-  // filters (the late 7x7 and 14x14 layers) the weights are the bigger operand, so split them.
+  // The work goes in tiles whose size depends on the op alone, one GEMM each, and threads take
+  // whole tiles: Eigen blocks a GEMM by its size, which orders the sums, so a tile gives the same
+  // values on any number of threads. Each GEMM packs all of the operand it does not split; with
+  // fewer pixels than filters (the late 7x7 and 14x14 layers) the weights are the bigger
+  // operand, so split them.
   if (s.direct && pixels < static_cast<std::size_t>(s.o)) {
     const Eigen::Map<const RowMatrix> patches(input, static_cast<Eigen::Index>(pixels), k);
-    constexpr int kColumns = 16;  // whole vectors per thread
-    const std::size_t blocks = (static_cast<std::size_t>(s.o) + kColumns - 1) / kColumns;
+    const auto filters = static_cast<std::size_t>(s.o);
+    const std::size_t columns = tile_size(filters, std::clamp<std::size_t>(filters / 16, 1, kTiles), 16);
+    const std::size_t blocks = (filters + columns - 1) / columns;
     for_rows(context, blocks, work / blocks, [&](std::size_t begin, std::size_t end) {
-      const auto first = static_cast<Eigen::Index>(begin * kColumns);
-      const auto count = std::min<Eigen::Index>(static_cast<Eigen::Index>(end * kColumns), s.o) - first;
-      Eigen::Map<RowMatrix, 0, Eigen::OuterStride<>> out(output + first, static_cast<Eigen::Index>(pixels), count,
-                                                         Eigen::OuterStride<>(s.o));
-      out.noalias() = patches * filter.middleRows(first, count).transpose();
-      if (bias != nullptr) out.rowwise() += Eigen::Map<const Eigen::RowVectorXf>(bias + first, count);
-      for (Eigen::Index r = 0; r < out.rows(); ++r) clamp_in_place(&out(r, 0), static_cast<std::size_t>(count), clamp);
+      for (std::size_t block = begin; block < end; ++block) {
+        const auto first = static_cast<Eigen::Index>(block * columns);
+        const auto count = std::min<Eigen::Index>(first + static_cast<Eigen::Index>(columns), s.o) - first;
+        Eigen::Map<RowMatrix, 0, Eigen::OuterStride<>> out(output + first, static_cast<Eigen::Index>(pixels), count,
+                                                           Eigen::OuterStride<>(s.o));
+        out.noalias() = patches * filter.middleRows(first, count).transpose();
+        if (bias != nullptr) out.rowwise() += Eigen::Map<const Eigen::RowVectorXf>(bias + first, count);
+        for (Eigen::Index r = 0; r < out.rows(); ++r) clamp_in_place(&out(r, 0), static_cast<std::size_t>(count), clamp);
+      }
     });
     return;
   }
-  for_rows(context, pixels, static_cast<double>(k) * s.o, [&](std::size_t begin, std::size_t end) {
-    const auto rows = static_cast<Eigen::Index>(end - begin);
-    const float* patches = input + begin * k;
-    if (!s.direct) {
-      float* scratch = context.scratch + begin * k;
-      for (std::size_t p = begin; p < end; ++p) im2col_row(s, input, p, scratch + (p - begin) * k);
-      patches = scratch;
+  const std::size_t rows_per_tile = tile_size(pixels, std::clamp<std::size_t>(pixels / kMinTile, 1, kTiles), 1);
+  const std::size_t tiles = (pixels + rows_per_tile - 1) / rows_per_tile;
+  for_rows(context, tiles, static_cast<double>(rows_per_tile) * k * s.o, [&](std::size_t begin, std::size_t end) {
+    for (std::size_t tile = begin; tile < end; ++tile) {
+      const std::size_t first = tile * rows_per_tile, last = std::min(first + rows_per_tile, pixels);
+      const auto rows = static_cast<Eigen::Index>(last - first);
+      const float* patches = input + first * k;
+      if (!s.direct) {
+        float* scratch = context.scratch + first * k;
+        for (std::size_t p = first; p < last; ++p) im2col_row(s, input, p, scratch + (p - first) * k);
+        patches = scratch;
+      }
+      Eigen::Map<RowMatrix> out(output + first * s.o, rows, s.o);
+      out.noalias() = Eigen::Map<const RowMatrix>(patches, rows, k) * filter.transpose();
+      if (bias != nullptr) out.rowwise() += Eigen::Map<const Eigen::RowVectorXf>(bias, s.o);
+      clamp_in_place(out.data(), out.size(), clamp);
     }
-    Eigen::Map<RowMatrix> out(output + begin * s.o, rows, s.o);
-    out.noalias() = Eigen::Map<const RowMatrix>(patches, rows, k) * filter.transpose();
-    if (bias != nullptr) out.rowwise() += Eigen::Map<const Eigen::RowVectorXf>(bias, s.o);
-    clamp_in_place(out.data(), out.size(), clamp);
   });
 }
 
