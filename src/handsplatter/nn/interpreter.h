@@ -12,7 +12,8 @@
 // unsupported operator, operator version, tensor type or option is an hs::Error naming it.
 // Threading: one Interpreter is used by one thread at a time; prepare() starts `threads` - 1
 // worker threads that split each large op's rows with the calling thread (worker_pool.h) and
-// live until the Interpreter is destroyed. Several Interpreters may share one Model (immutable).
+// live until the Interpreter is destroyed; the outputs are the same floats for any `threads`.
+// Several Interpreters may share one Model (immutable).
 // Lifetime: views returned by input()/output() stay valid until the Interpreter is destroyed;
 // their contents change with every invoke(). An Interpreter keeps its Model's data alive.
 #pragma once
