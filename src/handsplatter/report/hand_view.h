@@ -3,7 +3,8 @@
 // one), inside the carved hand cloud (when the run made one) as coloured points, or on request (a
 // tick box) the hand's own splats drawn as Gaussians by @mkkellogg/gaussian-splats-3d. The points
 // are the first view: they show the hand's shape more clearly than the soft, partly transparent
-// splats a CPU training leaves. Drag to turn it, wheel to zoom, double-click to return.
+// splats a CPU training leaves. Drag to turn it, wheel to zoom, double-click to return. No label
+// covers another: one that would is moved down past it, with a line back to its joint.
 //
 //   out << hand_view_section(result, cloud);
 //

@@ -101,6 +101,7 @@ void eval(const Node& node, const EvalContext& context) {
   const Eigen::Index k = static_cast<Eigen::Index>(s.kh) * s.kw * s.c;
   const Eigen::Map<const RowMatrix> filter(node.input(1).data, s.o, k);
   const double work = static_cast<double>(pixels) * k * s.o;
+  if (pixels == 0 || s.o == 0) return;  // an empty tensor: nothing to compute, no tile to size
   // The work goes in tiles whose size depends on the op alone, one GEMM each, and threads take
   // whole tiles: Eigen blocks a GEMM by its size, which orders the sums, so a tile gives the same
   // values on any number of threads. Each GEMM packs all of the operand it does not split; with
