@@ -25,6 +25,9 @@ enum class Handedness { kLeft, kRight };
 std::string_view finger_name(Finger finger);
 std::string_view joint_name(Joint joint);
 std::string_view handedness_name(Handedness hand);  // "left" / "right"
+constexpr Handedness other_hand(Handedness hand) {
+  return hand == Handedness::kRight ? Handedness::kLeft : Handedness::kRight;
+}
 std::optional<Finger> finger_from_name(std::string_view name);
 std::optional<Joint> joint_from_name(std::string_view name);
 std::optional<Handedness> handedness_from_name(std::string_view name);

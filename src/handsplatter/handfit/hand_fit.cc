@@ -249,7 +249,7 @@ struct OffsetPriorCost {
 // segment ratios; the palm's six must be there.
 std::optional<HandLandmarks3> complete_start(const std::array<std::optional<Eigen::Vector3d>, 21>& start,
                                              std::string& failure) {
-  for (int l : {0, 1, 5, 9, 13, 17}) {
+  for (int l : kPalmLandmarks) {
     if (!start[l]) {
       failure = std::string(landmark_name(l)) + " could not be triangulated";
       return std::nullopt;

@@ -8,9 +8,6 @@ namespace hs::handfit {
 
 namespace {
 
-// MediaPipe's landmark of each palm point.
-constexpr std::array<int, 6> kPalmLandmark = {0, 1, 5, 9, 13, 17};
-
 double signed_angle(const Eigen::Vector3d& from, const Eigen::Vector3d& to, const Eigen::Vector3d& axis) {
   return std::atan2(from.cross(to).dot(axis), from.dot(to));
 }
@@ -50,7 +47,7 @@ HandParameters parameters_from_points(const HandLandmarks3& x, Handedness hand) 
   }
   HandParameters p;
   for (int k = 0; k < 6; ++k) {
-    for (int c = 0; c < 3; ++c) p.palm[3 * k + c] = x[kPalmLandmark[k]][c];
+    for (int c = 0; c < 3; ++c) p.palm[3 * k + c] = x[kPalmLandmarks[k]][c];
   }
   const Eigen::Vector3d big_n = palm_plane_normal(p.palm.data());
   if (!(big_n.norm() > 1e-9 * (x[5] - x[0]).norm() * (x[17] - x[0]).norm())) {

@@ -41,6 +41,8 @@ constexpr int kRadiusSize = 5;   // capsule radius of index..small's proximal ph
 constexpr int kNumFingers = 4;   // index..small (fingers 1..4)
 
 enum PalmPoint { kWrist = 0, kCmc = 1, kIndexMcp = 2, kMiddleMcp = 3, kRingMcp = 4, kSmallMcp = 5 };
+// MediaPipe's landmark of each palm point, in PalmPoint's order.
+constexpr std::array<int, 6> kPalmLandmarks = {0, 1, 5, 9, 13, 17};
 enum FingerParam { kAbduction = 0, kMcpFlexion, kPipFlexion, kDipFlexion, kProximal, kMiddle, kDistal };
 enum ThumbParam { kDirX = 0, kDirY, kDirZ, kPronation, kThumbMcpFlexion, kIpFlexion,
                   kMetacarpal, kThumbProximal, kThumbDistal };

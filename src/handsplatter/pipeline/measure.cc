@@ -336,7 +336,7 @@ void stage_landmarks(RunState& s, const std::filesystem::path& photos, const Mea
     check_one_hand(chosen, s.joint.registered.names, photos.string());
     s.joint.landmarks = std::move(chosen.views);
     const int detected = chosen.detected;
-    const std::string other_side = chosen.hand == Handedness::kRight ? "left" : "right";
+    const std::string other_side(handedness_name(other_hand(chosen.hand)));
     if (chosen.relabelled > 0) {
       log_info(std::to_string(chosen.relabelled) + " views kept a hand MediaPipe called " + other_side +
                ": its landmarks lie on the subject's hand as the other views place it");

@@ -106,17 +106,16 @@ void check_one_hand(const SubjectHand& chosen, const std::vector<std::string>& n
   for (std::size_t v = 0; v < chosen.other_side.size(); ++v) {
     if (chosen.other_side[v]) other_views.push_back(v < names.size() ? names[v] : std::to_string(v));
   }
-  const char* side = chosen.hand == Handedness::kRight ? "right" : "left";
-  const char* other = chosen.hand == Handedness::kRight ? "left" : "right";
+  const std::string side(handedness_name(chosen.hand)), other(handedness_name(other_hand(chosen.hand)));
   std::string examples;
   for (std::size_t k = 0; k < other_views.size() && k < 3; ++k) examples += (k ? ", " : "") + other_views[k];
   if (other_views.size() > 3) examples += ", ...";
   if (chosen.detected == 0) {
-    throw Error("the photos show a " + std::string(other) + " hand (" + std::to_string(chosen.others) +
+    throw Error("the photos show a " + other + " hand (" + std::to_string(chosen.others) +
                     " views), not the " + side + " hand asked for: check which hand was photographed",
                 where);
   }
-  throw Error("the photos show two different hands: a " + std::string(other) + " hand alone in " +
+  throw Error("the photos show two different hands: a " + other + " hand alone in " +
                   std::to_string(chosen.others) + " views (" + examples + "), a " + side +
                   " hand in " + std::to_string(chosen.detected) +
                   ": measure each hand's photos on their own",
