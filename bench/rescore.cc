@@ -32,6 +32,7 @@
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/numeric.h"
 #include "handsplatter/core/settings.h"
+#include "handsplatter/handfit/hand_model.h"
 #include "handsplatter/pipeline/angle_rows.h"
 #include "handsplatter/pipeline/joint_inputs.h"
 #include "handsplatter/synth/capture.h"
@@ -82,13 +83,13 @@ void use_true_landmarks(const std::filesystem::path& cohort, hs::WorkspaceSubjec
 std::array<std::vector<hs::LandmarkObservation>, 21> visible_observations(const std::filesystem::path& cohort,
                                                                           const hs::WorkspaceSubject& s) {
   const auto by_view = true_views(cohort, s);
+  std::vector<const hs::TrueViewLandmarks*> truth;
+  for (std::size_t v = 0; v < s.inputs.landmarks.size(); ++v) truth.push_back(&true_view(by_view, cohort, s, v));
   auto all = hs::observations_by_landmark(hs::view_observations(s.inputs));
-  constexpr std::array<int, 6> kPalm = {0, 1, 5, 9, 13, 17};
+  const auto& palm = hs::handfit::kPalmLandmarks;
   for (int l = 0; l < hs::kNumLandmarks; ++l) {
-    if (std::find(kPalm.begin(), kPalm.end(), l) != kPalm.end()) continue;
-    std::erase_if(all[l], [&](const hs::LandmarkObservation& o) {
-      return true_view(by_view, cohort, s, static_cast<std::size_t>(o.view)).occluded[l];
-    });
+    if (std::find(palm.begin(), palm.end(), l) != palm.end()) continue;
+    std::erase_if(all[l], [&](const hs::LandmarkObservation& o) { return truth[o.view]->occluded[l]; });
   }
   return all;
 }

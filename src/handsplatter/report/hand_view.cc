@@ -209,7 +209,6 @@ constexpr const char* kViewer = R"JS(
       }
       placed.push({x0: x0, x1: x0 + width, y0: top, y1: top + height});
       l.div.style.left = x0 + 'px';
-      l.div.style.right = '';
       l.div.style.top = top + 'px';
       const ex = p.left ? x0 + width : x0, ey = top + height / 2;
       const dx = ex - p.x, dy = ey - p.y, length = Math.hypot(dx, dy);

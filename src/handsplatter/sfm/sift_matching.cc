@@ -94,6 +94,39 @@ void ReadQuery::done() {
   }
 }
 
+// Each image's keypoint positions (COLMAP's first two float columns), by name; with `scales`,
+// each keypoint's scale too: COLMAP's 6 columns are an affine shape (the mean of its two axes'
+// lengths), its 4 columns x, y, scale, orientation (0 for 2 columns).
+std::map<std::string, std::vector<Eigen::Vector2d>> read_keypoints(
+    const std::filesystem::path& database, std::map<std::string, std::vector<double>>* scales = nullptr) {
+  ReadQuery query(database,
+                  "SELECT images.name, keypoints.rows, keypoints.cols, keypoints.data FROM images "
+                  "JOIN keypoints ON images.image_id = keypoints.image_id");
+  sqlite3_stmt* q = query.q.s;
+  std::map<std::string, std::vector<Eigen::Vector2d>> out;
+  while (query.next()) {
+    const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q, 0));
+    const std::int64_t rows = sqlite3_column_int64(q, 1), cols = sqlite3_column_int64(q, 2);
+    const auto* data = static_cast<const float*>(sqlite3_column_blob(q, 3));
+    if (rows < 0 || (rows > 0 && (cols < 2 || !data ||
+                                  sqlite3_column_bytes(q, 3) != rows * cols * static_cast<std::int64_t>(sizeof(float))))) {
+      throw Error("keypoints of image '" + std::string(name ? name : "") + "' do not fit their size", database.string());
+    }
+    auto& points = out[name ? name : ""];
+    std::vector<double>* scale = scales ? &(*scales)[name ? name : ""] : nullptr;
+    for (std::int64_t r = 0; r < rows; ++r) {
+      const float* k = data + r * cols;
+      points.emplace_back(k[0], k[1]);
+      if (!scale) continue;
+      scale->push_back(cols >= 6   ? 0.5 * (std::hypot(k[2], k[4]) + std::hypot(k[3], k[5]))
+                       : cols >= 3 ? k[2]
+                                   : 0.0);
+    }
+  }
+  query.done();
+  return out;
+}
+
 }  // namespace
 
 std::vector<std::pair<int, int>> match_sift(const SiftDescriptors& a, const SiftDescriptors& b,
@@ -160,78 +193,62 @@ void number_images_by_name(const std::filesystem::path& database) {
 }
 
 std::size_t blank_edge_descriptors(const std::filesystem::path& database) {
+  std::map<std::string, std::vector<double>> scales;
+  const auto keypoints = read_keypoints(database, &scales);
+  std::map<std::string, Eigen::Vector2d> sizes;
+  {
+    ReadQuery query(database,
+                    "SELECT images.name, cameras.width, cameras.height FROM images "
+                    "JOIN cameras ON images.camera_id = cameras.camera_id");
+    while (query.next()) {
+      const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(query.q.s, 0));
+      sizes[name ? name : ""] = {sqlite3_column_double(query.q.s, 1), sqlite3_column_double(query.q.s, 2)};
+    }
+    query.done();
+  }
+  std::vector<std::pair<std::string, SiftDescriptors>> changed;
+  std::size_t blanked = 0;
+  for (auto& [image, d] : read_sift_descriptors(database)) {
+    const auto points = keypoints.find(image);
+    const auto size = sizes.find(image);
+    if (d.rows() == 0 || points == keypoints.end() || size == sizes.end()) continue;
+    if (points->second.size() != static_cast<std::size_t>(d.rows())) {
+      throw Error("cannot blank the edge descriptors of COLMAP's database (descriptors of image '" + image +
+                      "' do not match its keypoints)",
+                  database.string());
+    }
+    const std::vector<double>& scale = scales.at(image);
+    bool any = false;
+    for (Eigen::Index r = 0; r < d.rows(); ++r) {
+      const Eigen::Vector2d& k = points->second[r];
+      const double margin = std::max(kEdgeMarginPx, scale[r]);
+      if (k.x() < margin || k.y() < margin || k.x() > size->second.x() - margin || k.y() > size->second.y() - margin) {
+        d.row(r).setZero();
+        any = true;
+        ++blanked;
+      }
+    }
+    if (any) changed.emplace_back(image, std::move(d));
+  }
+  if (changed.empty()) return 0;
   Sqlite db;
   open_database(db, database, SQLITE_OPEN_READWRITE);
-  auto fail = [&](const std::string& why) {
+  auto fail = [&]() {
+    const std::string why = sqlite3_errmsg(db.db);
     sqlite3_exec(db.db, "ROLLBACK", nullptr, nullptr, nullptr);
     throw Error("cannot blank the edge descriptors of COLMAP's database (" + why + ")", database.string());
   };
-  if (sqlite3_exec(db.db, "BEGIN", nullptr, nullptr, nullptr) != SQLITE_OK) fail(sqlite3_errmsg(db.db));
-  struct Image {
-    std::int64_t id;
-    std::string data;  // the descriptors, blanked
-  };
-  std::vector<Image> changed;
-  std::size_t blanked = 0;
-  {
-    Statement q;
-    if (sqlite3_prepare_v2(db.db,
-                           "SELECT images.image_id, images.name, cameras.width, cameras.height, keypoints.rows, "
-                           "keypoints.cols, keypoints.data, descriptors.rows, descriptors.cols, descriptors.data "
-                           "FROM images JOIN cameras ON images.camera_id = cameras.camera_id "
-                           "JOIN keypoints ON images.image_id = keypoints.image_id "
-                           "JOIN descriptors ON images.image_id = descriptors.image_id",
-                           -1, &q.s, nullptr) != SQLITE_OK) {
-      fail(std::string("not a COLMAP database: ") + sqlite3_errmsg(db.db));
-    }
-    int step;
-    while ((step = sqlite3_step(q.s)) == SQLITE_ROW) {
-      const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q.s, 1));
-      const std::string image = name ? name : "";
-      const double width = sqlite3_column_double(q.s, 2), height = sqlite3_column_double(q.s, 3);
-      const std::int64_t rows = sqlite3_column_int64(q.s, 4), cols = sqlite3_column_int64(q.s, 5);
-      const auto* points = static_cast<const float*>(sqlite3_column_blob(q.s, 6));
-      const std::int64_t descriptor_rows = sqlite3_column_int64(q.s, 7);
-      const auto* descriptors = static_cast<const char*>(sqlite3_column_blob(q.s, 9));
-      const std::int64_t descriptor_bytes = sqlite3_column_bytes(q.s, 9);
-      if (rows == 0) continue;
-      if (rows < 0 || cols < 2 || !points ||
-          sqlite3_column_bytes(q.s, 6) != rows * cols * static_cast<std::int64_t>(sizeof(float))) {
-        fail("keypoints of image '" + image + "' do not fit their size");
-      }
-      if (descriptor_rows != rows || sqlite3_column_int64(q.s, 8) != 128 || !descriptors ||
-          descriptor_bytes != rows * 128) {
-        fail("descriptors of image '" + image + "' do not match its keypoints");
-      }
-      std::string data(descriptors, static_cast<std::size_t>(descriptor_bytes));
-      bool any = false;
-      for (std::int64_t r = 0; r < rows; ++r) {
-        const float* k = points + r * cols;
-        // COLMAP's keypoint scale: 6 columns an affine shape (the mean of its two axes' lengths),
-        // 4 columns x, y, scale, orientation.
-        double scale = 0;
-        if (cols >= 6) scale = 0.5 * (std::hypot(k[2], k[4]) + std::hypot(k[3], k[5]));
-        else if (cols >= 3) scale = k[2];
-        const double margin = std::max(kEdgeMarginPx, scale);
-        if (k[0] < margin || k[1] < margin || k[0] > width - margin || k[1] > height - margin) {
-          std::memset(data.data() + r * 128, 0, 128);
-          any = true;
-          ++blanked;
-        }
-      }
-      if (any) changed.push_back({sqlite3_column_int64(q.s, 0), std::move(data)});
-    }
-    if (step != SQLITE_DONE) fail(sqlite3_errmsg(db.db));
-  }
-  for (const Image& image : changed) {
+  if (sqlite3_exec(db.db, "BEGIN", nullptr, nullptr, nullptr) != SQLITE_OK) fail();
+  for (const auto& [image, d] : changed) {
     Statement u;
-    if (sqlite3_prepare_v2(db.db, "UPDATE descriptors SET data = ? WHERE image_id = ?", -1, &u.s, nullptr) != SQLITE_OK ||
-        sqlite3_bind_blob(u.s, 1, image.data.data(), static_cast<int>(image.data.size()), SQLITE_STATIC) != SQLITE_OK ||
-        sqlite3_bind_int64(u.s, 2, image.id) != SQLITE_OK || sqlite3_step(u.s) != SQLITE_DONE) {
-      fail(sqlite3_errmsg(db.db));
+    if (sqlite3_prepare_v2(db.db, "UPDATE descriptors SET data = ? WHERE image_id = (SELECT image_id FROM images WHERE name = ?)",
+                           -1, &u.s, nullptr) != SQLITE_OK ||
+        sqlite3_bind_blob(u.s, 1, d.data(), static_cast<int>(d.size()), SQLITE_STATIC) != SQLITE_OK ||
+        sqlite3_bind_text(u.s, 2, image.c_str(), -1, SQLITE_STATIC) != SQLITE_OK || sqlite3_step(u.s) != SQLITE_DONE) {
+      fail();
     }
   }
-  if (sqlite3_exec(db.db, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) fail(sqlite3_errmsg(db.db));
+  if (sqlite3_exec(db.db, "COMMIT", nullptr, nullptr, nullptr) != SQLITE_OK) fail();
   return blanked;
 }
 
@@ -253,28 +270,6 @@ std::vector<std::pair<int, int>> match_sift_guided(const SiftDescriptors& a, con
 }
 
 namespace {
-
-// Each image's keypoint positions (COLMAP's first two float columns), by name.
-std::map<std::string, std::vector<Eigen::Vector2d>> read_keypoints(const std::filesystem::path& database) {
-  ReadQuery query(database,
-                  "SELECT images.name, keypoints.rows, keypoints.cols, keypoints.data FROM images "
-                  "JOIN keypoints ON images.image_id = keypoints.image_id");
-  sqlite3_stmt* q = query.q.s;
-  std::map<std::string, std::vector<Eigen::Vector2d>> out;
-  while (query.next()) {
-    const auto* name = reinterpret_cast<const char*>(sqlite3_column_text(q, 0));
-    const std::int64_t rows = sqlite3_column_int64(q, 1), cols = sqlite3_column_int64(q, 2);
-    const auto* data = static_cast<const float*>(sqlite3_column_blob(q, 3));
-    if (rows < 0 || (rows > 0 && (cols < 2 || !data ||
-                                  sqlite3_column_bytes(q, 3) != rows * cols * static_cast<std::int64_t>(sizeof(float))))) {
-      throw Error("keypoints of image '" + std::string(name ? name : "") + "' do not fit their size", database.string());
-    }
-    auto& points = out[name ? name : ""];
-    for (std::int64_t r = 0; r < rows; ++r) points.emplace_back(data[r * cols], data[r * cols + 1]);
-  }
-  query.done();
-  return out;
-}
 
 // The fundamental matrix COLMAP's verification found for each pair that kept inliers, keyed by
 // the two names in the database's order.
