@@ -2,7 +2,8 @@
 # Takes a fresh Debian 12 machine (as root) to a built HandSplatter:
 #   1. the Debian packages the whole project needs (apt-get),
 #   2. the pinned npm packages it uses as data, checked against scripts/assets.sha256,
-#   3. a Release build in build/.
+#   3. the data committed in data/ (MakeHuman's hand), checked against the same pins,
+#   4. a Release build in build/.
 # Idempotent: each step is skipped when its result is already in place.
 # Environment: HANDSPLATTER_ASSETS (asset folder, default ./assets), HS_BUILD_DIR (default ./build),
 #              HS_SKIP_BUILD=1 to stop after the assets.
@@ -105,6 +106,18 @@ fetch_hand_mesh() {
   done
 }
 
+install_makehuman_hand() {  # committed (CC0, data/makehuman-hand/README.md): checked, then copied
+  local side src
+  for side in left right; do
+    src="$repo/data/makehuman-hand/$side.glb"
+    verify "$assets/makehuman_$side.glb" "makehuman_$side.glb" && continue
+    verify "$src" "makehuman_$side.glb" || die "$src: sha256 does not match scripts/assets.sha256"
+    cp -f "$src" "$assets/.makehuman_$side.glb.partial"
+    mv -f "$assets/.makehuman_$side.glb.partial" "$assets/makehuman_$side.glb"
+  done
+  say "MakeHuman hand meshes: present"
+}
+
 fetch_viewer() {  # the report's 3-D view: three.js and a Gaussian-splat renderer on it (both MIT)
   local files=(three.min.js gaussian-splats-3d.umd.cjs)
   if all_verified "${files[@]}"; then say "3-D viewer: present"; return; fi
@@ -132,6 +145,7 @@ install_packages
 mkdir -p "$assets"
 fetch_mediapipe
 fetch_hand_mesh
+install_makehuman_hand
 fetch_viewer
 [[ ${HS_SKIP_BUILD:-0} == 1 ]] || build
 say "done"

@@ -18,6 +18,7 @@ struct SynthArgs {
   std::filesystem::path out;
   std::string size = "1280x960";
   std::string hand = "left";
+  std::string model = "webxr";
   CaptureOptions options;
 };
 
@@ -103,6 +104,11 @@ void register_synth(CLI::App& app) {
                   "--seed), child, or an anatomy .json file")
       ->capture_default_str();
   add_bound(*cmd, "--hand", args->hand, "left or right")->capture_default_str();
+  add_bound(*cmd, "--model", args->model,
+                  "The hand mesh: webxr (the WebXR generic hand) or makehuman (MakeHuman's hand, "
+                  "an independent model for checking what was tuned on the other)")
+      ->capture_default_str();
+  remember_flag(&args->options.model, "--model");
   add_bound(*cmd, "--skin-tone", args->options.skin_tone, "1 (very light) .. 6 (very dark)")
       ->capture_default_str();
   add_bound(*cmd, "--subject-scale", args->options.subject_scale, "Hand size, about 0.85..1.15")
@@ -114,6 +120,11 @@ void register_synth(CLI::App& app) {
     const auto hand = handedness_from_name(args->hand);
     if (!hand) throw UsageError("--hand must be left or right, not '" + args->hand + "'", "--hand");
     args->options.hand = *hand;
+    const auto model = hand_mesh_from_name(args->model);
+    if (!model) {
+      throw UsageError("--model must be webxr or makehuman, not '" + args->model + "'", "--model");
+    }
+    args->options.model = *model;
     write_capture(args->options, args->out);
     log_info("wrote " + args->out.string());
   });
@@ -132,6 +143,10 @@ void register_synth(CLI::App& app) {
       ->capture_default_str();
   add_bound(*ccmd, "--anatomy", c->anatomy,
                    "default (the model's proportions), random (adults'), child (children's)")
+      ->capture_default_str();
+  add_bound(*ccmd, "--model", c->model,
+                   "The hand mesh: webxr, makehuman, or mixed (the two in turn); the subjects, "
+                   "poses and cameras are the same for any model with the same --seed")
       ->capture_default_str();
   add_bound(*ccmd, "--captures", c->captures,
                    "Captures of each subject: the same hand and pose photographed again with "

@@ -23,7 +23,25 @@ std::optional<double> unsigned_angle_deg(const Eigen::Vector3d& u, const Eigen::
 Eigen::Vector3d wrist_plane_normal(const HandLandmarks3& p) {
   return (p[5] - p[0]).cross(p[17] - p[0]);
 }
+
+// The thumb's MCP (j = 2) or IP (j = 3): the full angle between its bones, positive when the
+// distal bone turns toward the palm's side of the proximal bone (see angles.h). Only points and
+// dot products: a mirrored hand, or the other hand, reads the same.
+std::optional<double> thumb_flexion_deg(const HandLandmarks3& p, int j) {
+  const Eigen::Vector3d proximal_bone = p[j] - p[j - 1], distal_bone = p[j + 1] - p[j];
+  const std::optional<double> angle = unsigned_angle_deg(proximal_bone, distal_bone);
+  if (!angle) return std::nullopt;
+  const Eigen::Vector3d u = proximal_bone.normalized();
+  const Eigen::Vector3d toward_palm = palm_centre(p) - p[j];
+  const Eigen::Vector3d palm_side = toward_palm - toward_palm.dot(u) * u;
+  if (palm_side.norm() < 1e-6 * toward_palm.norm()) return std::nullopt;
+  return distal_bone.dot(palm_side) < 0 ? -*angle : *angle;
+}
 }  // namespace
+
+Eigen::Vector3d palm_centre(const HandLandmarks3& p) {
+  return (p[0] + p[5] + p[9] + p[13] + p[17]) / 5.0;
+}
 
 std::string_view angle_definition_name(AngleDefinition definition) {
   return definition == AngleDefinition::kPaper ? "paper" : "anatomical";
@@ -64,20 +82,9 @@ std::optional<double> joint_angle_deg(const HandLandmarks3& p, JointId joint,
   const Eigen::Vector3d proximal_bone = p[j] - p[proximal_landmark(j)];
   if (definition == AngleDefinition::kPaper) return unsigned_angle_deg(proximal_bone, distal_bone);
 
+  if (joint.finger == Finger::kThumb) return thumb_flexion_deg(p, j);
   const std::optional<Eigen::Vector3d> palmar = palmar_normal(p, hand);
   if (!palmar) return std::nullopt;
-  if (joint.finger == Finger::kThumb) {
-    // The thumb flexes in its own plane, pronated against the fingers': its angle is the full
-    // angle between the bones, signed by the turn about the palm's normal, which lies near the
-    // pronated thumb's flexion axis (on the WebXR rig 44 degrees from it; palmar x bone, the
-    // fingers' rule, is 53 degrees off and flips noisy thumbs more often: BENCHMARKS.md).
-    // Flexion turns the distal bone clockwise about (index MCP - wrist) x (small MCP - wrist),
-    // for either hand: both vectors of the dot product mirror alike.
-    const std::optional<double> angle = unsigned_angle_deg(proximal_bone, distal_bone);
-    if (!angle) return std::nullopt;
-    const double turn = proximal_bone.cross(distal_bone).dot(wrist_plane_normal(p));
-    return turn > 0 ? -*angle : *angle;
-  }
   // The hinge axis turns the finger toward the palm: metacarpal x palmar for the MCP. PIP and
   // DIP hinge on the proximal phalanx's axis, which follows an abducted finger (the metacarpal's
   // would not); it flips sign past 90 degrees of MCP flexion, so it is oriented by the MCP's.

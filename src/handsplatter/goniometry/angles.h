@@ -12,9 +12,20 @@
 //   middle phalanx points into the palm. A finger MCP's proximal
 //   bone is the wrist -> MCP line, the only metacarpal direction the 21 points hold; measured
 //   against the rig's true metacarpals it reads about 3 degrees low, consistently from full
-//   extension to a fist (docs/ARCHITECTURE.md). The thumb flexes in its own plane, so its MCP and
-//   IP angles are the full angle between the bones, signed by the turn about the palm's normal
-//   (the pronated thumb's flexion axis lies near it).
+//   extension to a fist (docs/ARCHITECTURE.md).
+// - The thumb's MCP and IP (kAnatomical): the thumb is pronated against the fingers and flexes
+//   across the palm toward the small finger's base, so its angle is the full angle between the
+//   two bones (CMC -> MCP and MCP -> IP at the MCP; MCP -> IP and IP -> tip at the IP), signed by
+//   anatomy alone: positive (flexion) when the distal bone turns toward the palm, i.e. has a
+//   positive component along the direction from the joint to the palm's centre (the mean of the
+//   wrist and the four finger MCPs) made perpendicular to the proximal bone; negative when it
+//   turns away (hyperextension). This is what a goniometer on the thumb's dorsal surface reads
+//   in the neutral-zero method (American Academy of Orthopaedic Surgeons, Joint Motion: Method
+//   of Measuring and Recording, 1965; Norkin & White, Measurement of Joint Motion, 5th ed.
+//   2016: thumb MCP flexion 0-50, IP flexion 0-80, the distal phalanx moving toward the palm).
+//   It needs no palm normal, so a left hand, a right hand and mirrored coordinates read alike,
+//   and no convention of any hand model's bind pose.
+
 #pragma once
 
 #include <Eigen/Core>
@@ -40,6 +51,9 @@ std::optional<double> flexion_about_deg(const Eigen::Vector3d& u, const Eigen::V
 // Unit normal of the palm plane (wrist, index MCP, small MCP), pointing out of the palm.
 // nullopt when the three points are collinear.
 std::optional<Eigen::Vector3d> palmar_normal(const HandLandmarks3& points, Handedness hand);
+
+// The mean of the wrist and the four finger MCPs: the point the thumb flexes toward.
+Eigen::Vector3d palm_centre(const HandLandmarks3& points);
 
 // The widest angles a finger or thumb joint takes, with room for pathology and for measurement
 // error: normal active motion (Eaton) is MCP 0/90 with up to 45 of hyperextension, PIP 0/100,

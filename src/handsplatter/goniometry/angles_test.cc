@@ -4,7 +4,11 @@
 
 #include <Eigen/Geometry>
 #include <cmath>
+#include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <numbers>
+#include <string>
 
 namespace hs {
 namespace {
@@ -16,9 +20,9 @@ constexpr double kRad = std::numbers::pi / 180.0;
 struct SyntheticHand {
   double mcp = 0, pip = 0, dip = 0, abduction = 0;
   double thumb_mcp = 0, thumb_ip = 0;
-  // How far the thumb's flexion axis is turned from palmar x bone toward the palm's inward
-  // normal: about 50 degrees on the WebXR rig, more in opposition.
-  double thumb_pronation = 50;
+  // How far the thumb's hinge is turned about its metacarpal from the axis that flexes it
+  // straight toward the palm's centre: a real thumb's plane is tilted by its pronation.
+  double thumb_pronation = 30;
 
   HandLandmarks3 points() const {
     HandLandmarks3 p;
@@ -40,16 +44,14 @@ struct SyntheticHand {
         p[base + b + 1] = p[base + b] + length[b] * (Eigen::AngleAxisd(total * kRad, axis) * forward);
       }
     }
-    // The thumb lies in front of the palm (+z) and flexes back toward it, about an axis between
-    // palmar x bone and the palm's inward normal (-z).
+    // The thumb lies in front of the palm (+z), pointing distally and radially; flexion turns
+    // it about one hinge toward the palm and across it (its tip toward the palm's centre).
     p[1] = {25, 15, 5};
     p[2] = {50, 40, 20};
     const Eigen::Vector3d thumb_axis = (p[2] - p[1]).normalized();
-    const Eigen::Vector3d palmar_x_bone = Eigen::Vector3d::UnitZ().cross(thumb_axis).normalized();
-    const Eigen::Vector3d inward =  // -z, made perpendicular to the bone like the hinge
-        -(Eigen::Vector3d::UnitZ() - thumb_axis.z() * thumb_axis).normalized();
-    const Eigen::Vector3d hinge = std::cos(thumb_pronation * kRad) * palmar_x_bone +
-                                  std::sin(thumb_pronation * kRad) * inward;
+    const Eigen::Vector3d centre = (p[0] + p[5] + p[9] + p[13] + p[17]) / 5.0;
+    const Eigen::Vector3d toward = thumb_axis.cross(centre - p[2]).normalized();
+    const Eigen::Vector3d hinge = Eigen::AngleAxisd(thumb_pronation * kRad, thumb_axis) * toward;
     double total = thumb_mcp;
     p[3] = p[2] + 30 * (Eigen::AngleAxisd(total * kRad, hinge) * thumb_axis);
     total += thumb_ip;
@@ -81,17 +83,114 @@ TEST(Angles, AnatomicalRecoversSetFlexionWithSign) {
   EXPECT_NEAR(anatomical(p, Finger::kThumb, Joint::kIP), -10, 1e-9);  // hyperextended
 }
 
-TEST(Angles, ThumbInOppositionKeepsItsSign) {
-  // Turned past the palm's normal, the thumb's flexion axis points against palmar x bone, the
-  // fingers' reference: signed by that, a flexed thumb would read hyperextended.
-  for (double pronation : {20.0, 50.0, 80.0, 100.0}) {
-    SyntheticHand hand{.thumb_mcp = 25, .thumb_ip = -15, .thumb_pronation = pronation};
+double palm_distance(const HandLandmarks3& p, int landmark) {
+  return (p[landmark] - palm_centre(p)).norm();
+}
+
+// Any rigid placement of the hand: the thumb's sign must not depend on the frame.
+HandLandmarks3 moved(HandLandmarks3 p) {
+  const Eigen::Matrix3d r =
+      (Eigen::AngleAxisd(1.1, Eigen::Vector3d(1, 2, 3).normalized()) *
+       Eigen::AngleAxisd(-0.4, Eigen::Vector3d::UnitX())).toRotationMatrix();
+  for (auto& q : p) q = r * q + Eigen::Vector3d(100, -40, 700);
+  return p;
+}
+
+TEST(Angles, ThumbFlexedTowardThePalmIsPositiveForEitherHandAndInAnyFrame) {
+  // Flexion brings the thumb's tip toward the palm; hyperextension takes it away. Whatever the
+  // pronation of its hinge, the side the hand is called, or the frame and handedness of the
+  // coordinates, the first reads positive and the second negative.
+  for (double pronation : {-60.0, -30.0, 0.0, 30.0, 60.0}) {
+    const SyntheticHand straight{.thumb_pronation = pronation};
+    const SyntheticHand flexed{.thumb_mcp = 25, .thumb_ip = 35, .thumb_pronation = pronation};
+    const SyntheticHand hyper{.thumb_mcp = -10, .thumb_ip = -20, .thumb_pronation = pronation};
+    ASSERT_LT(palm_distance(flexed.points(), 4), palm_distance(straight.points(), 4) - 5);
+    ASSERT_GT(palm_distance(hyper.points(), 4), palm_distance(straight.points(), 4));
     for (Handedness h : {Handedness::kRight, Handedness::kLeft}) {
-      const HandLandmarks3 p = h == Handedness::kRight ? hand.points() : mirrored(hand.points());
-      EXPECT_NEAR(anatomical(p, Finger::kThumb, Joint::kMCP, h), 25, 1e-9) << pronation;
-      EXPECT_NEAR(anatomical(p, Finger::kThumb, Joint::kIP, h), -15, 1e-9) << pronation;
+      for (bool mirror : {false, true}) {
+        for (bool move : {false, true}) {
+          auto place = [&](const SyntheticHand& hand) {
+            HandLandmarks3 p = mirror ? mirrored(hand.points()) : hand.points();
+            return move ? moved(p) : p;
+          };
+          const std::string at = "pronation " + std::to_string(pronation) + " " +
+                                 std::string(handedness_name(h)) + (mirror ? " mirrored" : "") +
+                                 (move ? " moved" : "");
+          EXPECT_NEAR(anatomical(place(flexed), Finger::kThumb, Joint::kMCP, h), 25, 1e-9) << at;
+          EXPECT_NEAR(anatomical(place(flexed), Finger::kThumb, Joint::kIP, h), 35, 1e-9) << at;
+          EXPECT_NEAR(anatomical(place(hyper), Finger::kThumb, Joint::kMCP, h), -10, 1e-9) << at;
+          EXPECT_NEAR(anatomical(place(hyper), Finger::kThumb, Joint::kIP, h), -20, 1e-9) << at;
+        }
+      }
     }
   }
+}
+
+TEST(Angles, ThumbCurledOverTheFingersOfAFistReadsFlexed) {
+  // A fist's thumb: the metacarpal in front of the palm, the proximal phalanx lying across the
+  // index and middle fingers' middle phalanges, the distal one curled down toward the palm. Built
+  // point by point (right hand: palm z = 0, fingers +y, palmar +z, radial +x).
+  HandLandmarks3 p = SyntheticHand{.mcp = 85, .pip = 100, .dip = 60}.points();
+  p[1] = {25, 15, 5};
+  p[2] = {38, 45, 30};   // MCP: distal, radial, in front of the palm
+  p[3] = {12, 62, 42};   // IP: across toward the ulnar side, over the curled fingers
+  p[4] = {-6, 62, 30};   // tip: on toward the ulnar side and down toward the palm
+  EXPECT_GT(anatomical(p, Finger::kThumb, Joint::kMCP), 30);
+  EXPECT_GT(anatomical(p, Finger::kThumb, Joint::kIP), 20);
+  EXPECT_GT(anatomical(mirrored(p), Finger::kThumb, Joint::kMCP, Handedness::kLeft), 30);
+  EXPECT_GT(anatomical(mirrored(p), Finger::kThumb, Joint::kIP, Handedness::kLeft), 20);
+}
+
+// MediaPipe's 21 world landmarks of each real photo in testdata/ (SOURCES.md says what each
+// shows), by file name.
+std::map<std::string, HandLandmarks3> real_world_landmarks() {
+  std::ifstream in(HS_TEST_SOURCE_DIR "/src/handsplatter/goniometry/testdata/real_thumbs_oracle_full.jsonl");
+  EXPECT_TRUE(in.good());
+  std::map<std::string, HandLandmarks3> out;
+  std::string line;
+  while (std::getline(in, line)) {
+    const nlohmann::json photo = nlohmann::json::parse(line);
+    const nlohmann::json& world = photo.at("hands").at(0).at("world_landmarks");
+    HandLandmarks3 p;
+    for (int l = 0; l < kNumLandmarks; ++l) {
+      p[l] = {world[l][0].get<double>(), world[l][1].get<double>(), world[l][2].get<double>()};
+    }
+    out[photo.at("image").get<std::string>()] = p;
+  }
+  return out;
+}
+
+TEST(Angles, RealPhotosThumbsReadWhatThePhotosShow) {
+  // MediaPipe's world landmarks are its model's picture of a real hand, not a rig's: the thumb's
+  // sign must read from them what a clinician sees. The side is irrelevant to the thumb's rule;
+  // both are tried.
+  const auto photos = real_world_landmarks();
+  ASSERT_EQ(photos.size(), 5u);
+  auto thumb = [&](const std::string& photo, Joint joint) {
+    const auto left = joint_angle_deg(photos.at(photo), {Finger::kThumb, joint},
+                                      AngleDefinition::kAnatomical, Handedness::kLeft);
+    const auto right = joint_angle_deg(photos.at(photo), {Finger::kThumb, joint},
+                                       AngleDefinition::kAnatomical, Handedness::kRight);
+    EXPECT_EQ(left, right) << photo;
+    return left.value_or(NAN);
+  };
+  // Flexed thumbs (their MCP and IP both bent toward the palm): positive, the IP clearly so.
+  // pointing_up.jpg: tucked across the middle finger's middle phalanx (reads MCP 7.7, IP 20.7).
+  EXPECT_GT(thumb("pointing_up.jpg", Joint::kMCP), 0);
+  EXPECT_GT(thumb("pointing_up.jpg", Joint::kIP), 10);
+  // victory.jpg: across the curled ring and small fingers (reads MCP 20.4, IP 43.3).
+  EXPECT_GT(thumb("victory.jpg", Joint::kMCP), 10);
+  EXPECT_GT(thumb("victory.jpg", Joint::kIP), 25);
+  // Thumbs up: straight thumbs, within MediaPipe's scatter of 0 and never a flexed thumb's sum
+  // (thumbs_up_1920x1280.png reads 14.3, 14.9; thumb_up_640x521.jpg 5.3, -3.9, its tip bent a
+  // little back; hand_640x427.jpg -11.3, 7.1).
+  for (const std::string photo : {"thumbs_up_1920x1280.png", "thumb_up_640x521.jpg", "hand_640x427.jpg"}) {
+    EXPECT_LT(std::abs(thumb(photo, Joint::kMCP)), 20) << photo;
+    EXPECT_LT(std::abs(thumb(photo, Joint::kIP)), 20) << photo;
+    EXPECT_LT(thumb(photo, Joint::kMCP) + thumb(photo, Joint::kIP),
+              thumb("victory.jpg", Joint::kMCP) + thumb("victory.jpg", Joint::kIP) - 20) << photo;
+  }
+  EXPECT_LT(thumb("thumb_up_640x521.jpg", Joint::kIP), 0);
 }
 
 TEST(Angles, AnatomicalKeepsItsSignInAFist) {

@@ -73,8 +73,8 @@ struct Range {
 };
 constexpr Range kMcpRange{-45, 100}, kPipRange{-10, 110}, kDipRange{-30, 90};
 constexpr Range kThumbMcpRange{-20, 65}, kThumbIpRange{-25, 90}, kAbductionRange{-35, 35};
-// The thumb's hinge turns about its metacarpal with its pronation; centred on the palm normal,
-// the axis angles.cc signs it by, and free within a wide spread.
+// The thumb's hinge turns about its metacarpal with its pronation; centred on the hinge that
+// flexes it straight toward the palm's centre (hand_model.h), and free within a wide spread.
 constexpr double kPronationSigmaDeg = 60;
 
 // ---- residuals ---------------------------------------------------------------------------

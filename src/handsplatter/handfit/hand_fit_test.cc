@@ -246,10 +246,11 @@ std::vector<Eigen::Vector3f> capsule_cloud(const HandParameters& p, std::mt19937
 }
 
 // No view finds the index DIP or tip, and the start has that DIP 35 degrees straighter than it
-// is: only a surface term can bend it.
+// is: only a surface term can bend it. The thumb is straight: flexed, it lies across the index
+// finger in most views and its outline is the thumb's, which no assignment can give the index.
 struct HiddenIndexTip {
   std::vector<PosedCamera> views = testing::arc_of_cameras(20);
-  HandParameters truth = testing::test_hand(30, 50, 45, 15, 20);
+  HandParameters truth = testing::test_hand(30, 50, 45, 0, 0);
   Observations obs;
   Start start;
   explicit HiddenIndexTip(std::mt19937& rng) {

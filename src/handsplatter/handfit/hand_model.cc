@@ -82,7 +82,7 @@ HandParameters parameters_from_points(const HandLandmarks3& x, Handedness hand) 
   const Eigen::Vector3d d1 = (x[3] - x[2]).normalized();
   const Eigen::Vector3d d2 = (x[4] - x[3]).normalized();
   for (int c = 0; c < 3; ++c) t[kDirX + c] = d0[c];
-  const Eigen::Vector3d reference = (d0 * big_n.dot(d0) - big_n).normalized();
+  const Eigen::Vector3d reference = thumb_reference_axis<double>(p.palm.data(), d0);
   // The hinge is the bend's normal (the IP's when the MCP is straight), on the reference's side.
   Eigen::Vector3d axis = d0.cross(d1);
   if (axis.norm() < 1e-6) axis = d1.cross(d2);

@@ -7,8 +7,9 @@
 // - each finger: MCP flexion and abduction, PIP and DIP flexion about the same hinge axis (a
 //   finger bends in one plane), and three phalanx lengths, joint centre to joint centre;
 // - the thumb: a free metacarpal direction and length from the CMC, the MCP and IP hinges about
-//   one axis perpendicular to the metacarpal (its turn about the metacarpal is a parameter, the
-//   thumb's pronation), two phalanx lengths;
+//   one axis perpendicular to the metacarpal (its turn about the metacarpal from the axis that
+//   flexes the thumb straight toward the palm's centre is a parameter, the thumb's pronation),
+//   two phalanx lengths;
 // - for the silhouette term, every finger bone is a capsule: a radius per finger, tapering;
 // - MediaPipe's landmarks are not the joint centres: a landmark may sit along the bone it lies
 //   on, by a fraction of that bone's length shared by every finger (one offset each for the
@@ -17,7 +18,7 @@
 // Angles follow goniometry/angles.h's anatomical definition, so the model's flexion parameters
 // are (to within the palm's arch) the angles that definition reads from the joint centres:
 // flexion turns a finger toward the palmar side (right-handed about bone x palmar normal), the
-// thumb's about the axis that starts as minus the palm normal; 0 = straight, hyperextension < 0.
+// thumb toward the palm's centre at zero pronation; 0 = straight, hyperextension < 0.
 // Units: radians inside, world units for lengths (any: COLMAP's or millimetres).
 //
 // Templated on the scalar so that Ceres can differentiate it automatically.
@@ -129,14 +130,22 @@ struct ThumbChain {
   std::array<Vec3<T>, 3> landmarks;
 };
 
+// The thumb's hinge at zero pronation, for metacarpal direction `d0` (unit): the axis about
+// which the metacarpal turns straight toward the palm's centre (the mean of the wrist and the
+// four MCPs), so positive flexion is what goniometry/angles.h reads as flexion.
+template <typename T>
+Vec3<T> thumb_reference_axis(const T* palm, const Vec3<T>& d0) {
+  Vec3<T> centre = palm_point(palm, kWrist);
+  for (int k = kIndexMcp; k <= kSmallMcp; ++k) centre += palm_point(palm, k);
+  centre /= T(5);
+  return normalised(Vec3<T>(d0.cross(Vec3<T>(centre - palm_point(palm, kCmc)))));
+}
+
 template <typename T>
 ThumbChain<T> thumb_chain(const T* palm, const T* thumb, const T* offsets) {
-  const Vec3<T> big_n = palm_plane_normal(palm);
   const Vec3<T> c = palm_point(palm, kCmc);
   const Vec3<T> d0 = normalised(Vec3<T>(thumb[kDirX], thumb[kDirY], thumb[kDirZ]));
-  // Zero pronation: the hinge axis is minus the palm normal, made perpendicular to the
-  // metacarpal, the axis about which angles.cc signs the thumb's flexion.
-  const Vec3<T> reference = normalised(Vec3<T>(d0 * big_n.dot(d0) - big_n));
+  const Vec3<T> reference = thumb_reference_axis(palm, d0);
   const Vec3<T> axis = rotate_about(reference, d0, thumb[kPronation]);
   const Vec3<T> d1 = rotate_about(d0, axis, thumb[kThumbMcpFlexion]);
   const Vec3<T> d2 = rotate_about(d1, axis, thumb[kIpFlexion]);

@@ -63,20 +63,20 @@ TEST(HandModel, AbductionTurnsInThePalmPlane) {
   expect_near(joint_centres(p, Handedness::kRight)[6], {80, -40, 0});
 }
 
-TEST(HandModel, ThumbHingesAboutMinusThePalmNormal) {
-  // Thumb metacarpal along +x from the CMC at (10, 20, 0); zero pronation puts the hinge axis on
-  // minus the palm plane's normal, +z; 90 of MCP flexion turns the phalanx right-handed about
-  // it, to +y.
+TEST(HandModel, ThumbHingesTowardThePalmsCentre) {
+  // Thumb metacarpal along +x from the CMC at (10, 20, 0); the palm's centre (wrist and four
+  // MCPs) is at (62.6, -24, 0), so zero pronation puts the hinge axis on metacarpal x (centre -
+  // CMC), -z, and 90 of MCP flexion turns the phalanx toward the centre's side, to -y.
   HandParameters p = flat_hand();
   p.thumb[kThumbMcpFlexion] = 90 * kDeg;
   auto j = joint_centres(p, Handedness::kRight);
   expect_near(j[2], {50, 20, 0});
-  expect_near(j[3], {50, 50, 0});
-  expect_near(j[4], {50, 75, 0});
-  // Pronation by 90 turns the axis about the metacarpal (+x) from +z to -y: the bend goes +z.
+  expect_near(j[3], {50, -10, 0});
+  expect_near(j[4], {50, -35, 0});
+  // Pronation by 90 turns the axis about the metacarpal (+x) from -z to +y: the bend goes -z.
   p.thumb[kPronation] = 90 * kDeg;
   j = joint_centres(p, Handedness::kRight);
-  expect_near(j[3], {50, 20, 30});
+  expect_near(j[3], {50, 20, -30});
 }
 
 TEST(HandModel, LandmarkOffsetsSlideAlongTheBones) {

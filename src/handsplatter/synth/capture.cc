@@ -228,7 +228,7 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
   shape.scale = o.subject_scale;
   shape.anatomy = resolve_anatomy(o.anatomy, mix_hash(o.seed + 105));
   check_anatomy(shape.anatomy, "anatomy " + o.anatomy);
-  const HandAsset asset = load_hand_asset(o.hand);
+  const HandAsset asset = load_hand_asset(o.hand, o.model);
   const HandRig rig(asset, shape);
   Finger isolated = Finger::kIndex;
   const JointAngles requested = resolve_pose(o, rig, isolated);
@@ -413,10 +413,13 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
   }
   joints["rig_joints"] = rig_joints;
   joints["mediapipe21"] = mp;
-  joints["mediapipe_offsets_note"] =
-      "MediaPipe's own wrist landmark sits about 30 mm distal of the rig wrist node and its finger "
-      "MCP landmarks about 10 mm distal of the rig MCPs; PIP, DIP and tips agree within a few mm, "
-      "the thumb within about 10 mm (measured on renders of this rig)";
+  joints["model"] = std::string(hand_mesh_name(o.model));
+  if (o.model == HandMesh::kWebXR) {
+    joints["mediapipe_offsets_note"] =
+        "MediaPipe's own wrist landmark sits about 30 mm distal of the rig wrist node and its "
+        "finger MCP landmarks about 10 mm distal of the rig MCPs; PIP, DIP and tips agree within a "
+        "few mm, the thumb within about 10 mm (measured on renders of the WebXR hand only)";
+  }
   joints["angles_deg"] = angles_json(truth);
   write_json(truth_dir / "joints3d.json", joints);
 
@@ -452,6 +455,7 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
   capture["anatomy"] = anatomy_to_json(shape.anatomy);
   capture["realism"] = conditions_to_json(conditions);
   capture["hand"] = std::string(handedness_name(o.hand));
+  capture["model"] = std::string(hand_mesh_name(o.model));
   capture["skin_tone"] = o.skin_tone;
   capture["subject_scale"] = o.subject_scale;
   if (video) {
@@ -489,6 +493,9 @@ void write_cohort(const CohortOptions& c, const CaptureOptions& base, const fs::
   if (c.mix != "clinical" && c.mix != "rest" && c.mix != "random") {
     throw OptionError("the pose mix must be clinical, rest or random, not '" + c.mix + "'", &c.mix, "CohortOptions::mix");
   }
+  if (c.model != "webxr" && c.model != "makehuman" && c.model != "mixed") {
+    throw OptionError("a cohort's hand model must be webxr, makehuman or mixed, not '" + c.model + "'", &c.model, "CohortOptions::model");
+  }
   if (c.anatomy != "default" && c.anatomy != "random" && c.anatomy != "child") {
     throw OptionError("a cohort's anatomy must be default, random or child, not '" + c.anatomy + "'", &c.anatomy, "CohortOptions::anatomy");
   }
@@ -520,7 +527,10 @@ void write_cohort(const CohortOptions& c, const CaptureOptions& base, const fs::
     o.anatomy = c.anatomy;
     o.hand = unit(rng) < 0.5 ? Handedness::kLeft : Handedness::kRight;
     o.pose = c.mix == "clinical" ? clinical[i % clinical.size()] : c.mix;
-    log_info(std::string(name) + ": " + std::string(handedness_name(o.hand)) + " hand, tone " +
+    o.model = c.model == "mixed" ? (i % 2 == 0 ? HandMesh::kWebXR : HandMesh::kMakeHuman)
+                                 : *hand_mesh_from_name(c.model);
+    log_info(std::string(name) + ": " + std::string(hand_mesh_name(o.model)) + " " +
+             std::string(handedness_name(o.hand)) + " hand, tone " +
              std::to_string(o.skin_tone) + ", pose " + o.pose);
     for (int k = 0; k < c.captures; ++k) {
       CaptureOptions take = o;

@@ -51,6 +51,7 @@ struct CaptureOptions {
   std::uint64_t seed = 1;
   std::optional<std::uint64_t> capture_seed;
   Handedness hand = Handedness::kLeft;
+  HandMesh model = HandMesh::kWebXR;  // which hand mesh (synth/hand_asset.h)
   int skin_tone = 3;           // 1 very light .. 6 very dark
   double subject_scale = 1.0;  // 0.85 .. 1.15 is the adult range the cohort draws from
   std::string subject = "synthetic";  // the `subject` column of angles.csv
@@ -101,6 +102,10 @@ struct CohortOptions {
   // pose, another capture seed) in DIR/subject_01_retake2 ..., whose rows in truth_angles.csv
   // carry that name, so repeatability is agreement between a subject and its retakes.
   int captures = 1;
+  // webxr or makehuman: every subject that hand model; mixed: the two in turn (subject_01 WebXR,
+  // subject_02 MakeHuman, ...). The model draws nothing from the seeds, so a cohort rendered with
+  // another model has the same subjects, poses and cameras.
+  std::string model = "webxr";
 };
 
 // `n` subjects DIR/subject_01 ... with varied size, anatomy, skin tone, hand and pose (`base`'s

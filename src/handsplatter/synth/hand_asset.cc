@@ -201,8 +201,19 @@ HandAsset load_hand_asset(const std::filesystem::path& glb, Handedness hand) {
   return out;
 }
 
-HandAsset load_hand_asset(Handedness hand) {
-  return load_hand_asset(asset_path(hand == Handedness::kLeft ? "left.glb" : "right.glb"), hand);
+std::string_view hand_mesh_name(HandMesh mesh) {
+  return mesh == HandMesh::kWebXR ? "webxr" : "makehuman";
+}
+
+std::optional<HandMesh> hand_mesh_from_name(std::string_view name) {
+  if (name == "webxr") return HandMesh::kWebXR;
+  if (name == "makehuman") return HandMesh::kMakeHuman;
+  return std::nullopt;
+}
+
+HandAsset load_hand_asset(Handedness hand, HandMesh mesh) {
+  const std::string prefix = mesh == HandMesh::kWebXR ? "" : "makehuman_";
+  return load_hand_asset(asset_path(prefix + (hand == Handedness::kLeft ? "left.glb" : "right.glb")), hand);
 }
 
 }  // namespace hs

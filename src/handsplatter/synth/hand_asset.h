@@ -1,11 +1,15 @@
-// The WebXR generic hand (left.glb / right.glb) as plain arrays: bind-pose joints, the skinned
-// mesh with its own weights, welded so that subdivision sees one connected surface.
+// A posable hand mesh as plain arrays: bind-pose joints, the skinned mesh with its own weights,
+// welded so that subdivision sees one connected surface. Two independent models share the layout
+// (one skin, 25 joints named as the WebXR Hand Input joints): the WebXR generic hand
+// (left.glb / right.glb, MIT) and MakeHuman's hand (makehuman_left.glb / makehuman_right.glb,
+// CC0, data/makehuman-hand/README.md). They differ in surface, skin weights and where their
+// joints sit, so a method tuned on one can be checked on the other.
 //
 // Units: millimetres (the file's metres x 1000), in the file's own (armature) frame.
 // Joint order is the WebXR XRHand order (see RigJoint); the two files list their skin joints in
 // different orders, so joints are matched by node name, never by position in the skin.
 //
-//   HandAsset left = load_hand_asset(Handedness::kLeft);  // or (path to a .glb, side)
+//   HandAsset left = load_hand_asset(Handedness::kLeft, HandMesh::kMakeHuman);  // or (path, side)
 //
 // A file that is not a skinned hand of this layout is an hs::Error naming the file and the part
 // (accessor, joint, attribute) that is wrong.
@@ -15,6 +19,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <optional>
 #include <string_view>
 #include <vector>
 
@@ -34,6 +39,11 @@ int finger_first_joint(Finger finger);
 // Joints in a finger's chain: 4 for the thumb (CMC, MCP, IP, tip), 5 for the others.
 int finger_joint_count(Finger finger);
 
+enum class HandMesh { kWebXR, kMakeHuman };
+std::string_view hand_mesh_name(HandMesh mesh);  // "webxr", "makehuman"
+std::optional<HandMesh> hand_mesh_from_name(std::string_view name);
+HS_DESCRIBE_ENUM(HandMesh, hand_mesh_name, hand_mesh_from_name)
+
 struct HandAsset {
   Handedness hand = Handedness::kLeft;
   std::array<Eigen::Vector3d, kRigJointCount> bind_joints;  // joint positions, mm
@@ -44,7 +54,7 @@ struct HandAsset {
 };
 
 HandAsset load_hand_asset(const std::filesystem::path& glb, Handedness hand);
-// The side's own file from the assets folder (core/assets.h): left.glb or right.glb.
-HandAsset load_hand_asset(Handedness hand);
+// The model's file for the side from the assets folder (core/assets.h).
+HandAsset load_hand_asset(Handedness hand, HandMesh mesh = HandMesh::kWebXR);
 
 }  // namespace hs

@@ -139,9 +139,13 @@ HandRig::HandRig(const HandAsset& model, const SubjectShape& shape) : bind_(mode
         if (fr.a.cross(fr.u).dot(radial_) > 0) fr.a = -fr.a;  // flexion goes ulnar
         desired_abduction = palmar_;
       } else if (finger == Finger::kThumb) {
-        // The bind thumb's bend plane: metacarpal axis and the MCP -> tip direction.
-        const Eigen::Vector3d bend = (J[b + 1] - J[b]).cross(J[b + 3] - J[b + 1]);
-        fr.a = orthogonal_unit(bend, fr.u);
+        // Anatomical, whatever the bind thumb's own bend (the WebXR hand's bends backwards):
+        // flexion turns the distal bones toward the palm and across it, toward the small
+        // finger's base. The MCP and IP share one plane (a thumb's two hinges are near parallel),
+        // spanned by the metacarpal and the direction from the MCP to the small finger's MCP.
+        const Eigen::Vector3d metacarpal = (J[b + 1] - J[b]).normalized();
+        const Eigen::Vector3d across = orthogonal_unit(J[small_mcp] - J[b + 1], metacarpal);
+        fr.a = orthogonal_unit(metacarpal.cross(across), fr.u);
       } else {
         fr.a = fr.u.cross(palmar_).normalized();
         desired_abduction = (finger == Finger::kIndex || finger == Finger::kMiddle) ? radial_

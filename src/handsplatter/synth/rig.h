@@ -8,8 +8,10 @@
 //   - Each joint has a frame fixed to its proximal bone: u the proximal axis, a the flexion axis
 //     (perpendicular to u), p = a x u the direction flexion moves the distal bone toward.
 //     Fingers: a = u x n with n the palmar normal, so flexion is toward the palm. Thumb MCP/IP:
-//     a is the normal of the bind thumb's own bend plane (the thumb is pronated against the
-//     fingers). Thumb CMC: the proximal "bone" is the index metacarpal (the intermetacarpal
+//     one plane for both, spanned by the metacarpal and the direction from the thumb MCP to the
+//     small finger's MCP, so flexion turns the thumb toward the palm and across it (the thumb
+//     is pronated against the fingers), set by anatomy and not by the bind thumb's own bend
+//     (goniometry/angles.h reads the same sign from the joints alone). Thumb CMC: the proximal "bone" is the index metacarpal (the intermetacarpal
 //     angle), a the palm normal signed so that flexion moves the thumb across the palm (ulnar).
 //   - The distal axis d decomposes exactly as d = cos(abd)(cos(flex) u + sin(flex) p) - sin(abd) a.
 //     flex = 0 means the two axes are collinear; + is flexion, - hyperextension. At the hinge
