@@ -36,6 +36,9 @@ void register_measure(CLI::App& app) {
     const MeasureResult result = run_measure(args->photos, args->out, options);
     print_angle_table(result);
     log_info("results in " + args->out + " (angles.csv, angles_all.csv, result.json, report.html)");
+    if (const auto why = result.nothing_measured()) {
+      throw Error("no joint could be measured: " + *why, args->out);
+    }
   });
 }
 

@@ -3,6 +3,7 @@
 #include <ceres/ceres.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
 #include <limits>
 #include <memory>
 #include <opencv2/imgproc.hpp>
@@ -76,6 +77,47 @@ constexpr Range kThumbMcpRange{-20, 65}, kThumbIpRange{-25, 90}, kAbductionRange
 // The thumb's hinge turns about its metacarpal with its pronation; centred on the hinge that
 // flexes it straight toward the palm's centre (hand_model.h), and free within a wide spread.
 constexpr double kPronationSigmaDeg = 60;
+
+// How far (degrees) the fitted joint lies outside the widest range its parameters may take (for
+// a finger MCP, its flexion or its abduction, whichever is farther); 0 inside.
+double beyond_range_deg(const HandParameters& p, JointId joint) {
+  auto outside_deg = [](double value_rad, Range r) {
+    const double v = value_rad / kRadiansPerDegree;
+    return std::max({0.0, r.low - v, v - r.high});
+  };
+  if (joint.finger == Finger::kThumb) {
+    return joint.joint == Joint::kMCP ? outside_deg(p.thumb[kThumbMcpFlexion], kThumbMcpRange)
+                                      : outside_deg(p.thumb[kIpFlexion], kThumbIpRange);
+  }
+  const auto& q = p.fingers[static_cast<int>(joint.finger) - 1];
+  switch (joint.joint) {
+    case Joint::kMCP:
+      return std::max(outside_deg(q[kMcpFlexion], kMcpRange), outside_deg(q[kAbduction], kAbductionRange));
+    case Joint::kPIP: return outside_deg(q[kPipFlexion], kPipRange);
+    default: return outside_deg(q[kDipFlexion], kDipRange);
+  }
+}
+
+// A palm whose small MCP lies within this many palm lengths (wrist to middle MCP) of the line
+// from the wrist to the index MCP is no palm: an adult's lies 0.4-0.5 from it (the MCPs span about
+// half a palm length across; Buchholz et al. 1992), and a collapsed one leaves the palm's normal,
+// and every finger's hinge with it, undefined.
+constexpr double kLeastPalmWidth = 0.2;
+
+std::optional<std::string> degenerate_palm(const HandParameters& p) {
+  const Eigen::Vector3d w = palm_point(p.palm.data(), kWrist);
+  const Eigen::Vector3d index = palm_point(p.palm.data(), kIndexMcp) - w;
+  const Eigen::Vector3d small = palm_point(p.palm.data(), kSmallMcp) - w;
+  const double length = (palm_point(p.palm.data(), kMiddleMcp) - w).norm();
+  const double width = index.norm() > 0 ? index.normalized().cross(small).norm() : 0.0;
+  if (length > 0 && width >= kLeastPalmWidth * length) return std::nullopt;
+  char why[200];
+  std::snprintf(why, sizeof why,
+                "the fitted palm is degenerate (its small MCP lies %.2f palm lengths from the "
+                "wrist-index line, a real palm's about 0.45): the views do not show the palm",
+                length > 0 ? width / length : 0.0);
+  return std::string(why);
+}
 
 // ---- residuals ---------------------------------------------------------------------------
 
@@ -507,6 +549,7 @@ HandFitResult fit_hand(const std::vector<PosedCamera>& views,
   }
 
   std::vector<ceres::ResidualBlockId> landmark_blocks;
+  std::vector<bool> block_detected;  // per landmark block: its view's hand came from the detector
   for (int l = 0; l < 21; ++l) {
     for (const auto& o : observations[l]) {
       if (o.view < 0 || o.view >= static_cast<int>(views.size())) {
@@ -535,6 +578,7 @@ HandFitResult fit_hand(const std::vector<PosedCamera>& views,
             loss, palm, p.fingers[f].data(), offsets);
       }
       landmark_blocks.push_back(id);
+      block_detected.push_back(o.detected);
       loss_owner.release();
     }
   }
@@ -658,8 +702,14 @@ HandFitResult fit_hand(const std::vector<PosedCamera>& views,
     }
   }
 
+  if (const auto why = degenerate_palm(p)) {
+    result.failure = *why;
+    return result;
+  }
+
   // Covariance: the landmark residuals without their loss, each weighted as the Cauchy loss
   // weighs it at the solution and scaled by their robust spread; the priors as they are.
+  // Detections of recovered views move the fit but add no certainty (hand_fit.h, Intervals).
   ceres::Problem::EvaluateOptions eval;
   eval.parameter_blocks = blocks;
   eval.residual_blocks = landmark_blocks;
@@ -680,11 +730,11 @@ HandFitResult fit_hand(const std::vector<PosedCamera>& views,
   double weighted_sq = 0, weight_sum = 0;
   for (std::size_t i = 0; i < r.size() / 2; ++i) {
     const double s = r[2 * i] * r[2 * i] + r[2 * i + 1] * r[2 * i + 1];
-    const double w = 1 / (1 + s / c2);
+    if (s > c2) ++result.outliers;
+    const double w = block_detected[i] ? 1 / (1 + s / c2) : 0.0;
     weight[2 * i] = weight[2 * i + 1] = w;
     weighted_sq += w * s;
     weight_sum += 2 * w;
-    if (s > c2) ++result.outliers;
   }
   const int fitted_parameters = kNumParameters - (options.estimate_offsets ? 0 : kOffsetSize);
   const double dof = std::max(1.0, weight_sum - fitted_parameters);
@@ -717,7 +767,9 @@ HandFitResult fit_hand(const std::vector<PosedCamera>& views,
   Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(free_information);
   const double floor = 1e-12 * eigen.eigenvalues().cwiseAbs().maxCoeff();
   Eigen::VectorXd inverse_values = eigen.eigenvalues();
+  std::vector<int> unconstrained;  // directions the views and priors leave free
   for (int k = 0; k < inverse_values.size(); ++k) {
+    if (!(inverse_values[k] > floor)) unconstrained.push_back(k);
     inverse_values[k] = inverse_values[k] > floor ? 1 / inverse_values[k] : 0;
   }
   const Eigen::MatrixXd covariance =
@@ -743,9 +795,24 @@ HandFitResult fit_hand(const std::vector<PosedCamera>& views,
       if (!std::isfinite(angles[row]) || !gradient.row(row).allFinite()) continue;
       const double variance = gradient.row(row) * covariance * gradient.row(row).transpose();
       const double sd = std::sqrt(std::max(0.0, variance));
+      // A pseudo-inverse gives a direction nothing constrains zero variance: an angle that moves
+      // along one is not known at all, not known exactly.
+      double free_motion = 0;
+      for (int k : unconstrained) free_motion += std::pow(gradient.row(row).dot(eigen.eigenvectors().col(k)), 2);
       AngleInterval interval{measured[j], d == 0 ? AngleDefinition::kAnatomical : AngleDefinition::kPaper,
                              angles[row], angles[row] - 1.96 * sd, angles[row] + 1.96 * sd};
-      if (2 * 1.96 * sd > options.max_interval_deg) {
+      const double overshoot = beyond_range_deg(p, measured[j]);
+      if (free_motion > 1e-8 * gradient.row(row).squaredNorm()) {
+        interval.qc = "not determined by the views (the fit's covariance leaves it free)";
+      } else if (!(sd > 0) || !std::isfinite(sd)) {
+        interval.qc = "the fit's covariance failed (a zero or undefined interval)";
+      } else if (overshoot > 3 * options.limit_sigma_deg) {
+        char why[160];
+        std::snprintf(why, sizeof why,
+                      "the fit bent it %.0f deg past what the joint can do (the views disagree)",
+                      overshoot);
+        interval.qc = why;
+      } else if (2 * 1.96 * sd > options.max_interval_deg) {
         char why[160];
         std::snprintf(why, sizeof why,
                       "95%% interval of %.1f deg is wider than %.1f deg (the views do not pin this joint down)",

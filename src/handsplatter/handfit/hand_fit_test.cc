@@ -72,6 +72,50 @@ TEST(HandFit, RecoversExactlyProjectedJoints) {
   EXPECT_EQ(fit.outliers, 0);
 }
 
+TEST(HandFit, APalmFittedIntoALineIsAFailureNotAnAngle) {
+  // Issue 33's fist: landmarks that put the small MCP on the wrist-index line leave the palm's
+  // normal, and every finger's hinge with it, undefined; the fit must say so, not give angles
+  // (there: 14 "ok" joints with zero-wide intervals, errors up to 99 degrees).
+  const auto views = testing::arc_of_cameras(16);
+  HandParameters truth = testing::test_hand(40, 55, 30, 20, 25);
+  const Eigen::Vector3d w = palm_point(truth.palm.data(), kWrist);
+  const Eigen::Vector3d index = palm_point(truth.palm.data(), kIndexMcp);
+  for (int point : {kRingMcp, kSmallMcp}) {
+    const double t = point == kRingMcp ? 0.96 : 0.9;
+    const Eigen::Vector3d on_line = w + t * (index - w) + Eigen::Vector3d(0, 0, point == kRingMcp ? -3 : -6);
+    for (int c = 0; c < 3; ++c) truth.palm[3 * point + c] = on_line[c];
+  }
+  std::mt19937 rng(4);
+  const auto fit = fit_hand(views, project(views, truth, 0.5, rng), {}, {}, perturbed_start(truth, 2, rng),
+                            Handedness::kRight, {});
+  EXPECT_FALSE(fit.fitted);
+  EXPECT_NE(fit.failure.find("the fitted palm is degenerate"), std::string::npos) << fit.failure;
+}
+
+TEST(HandFit, AJointOnlyRecoveredViewsSeeIsNotDeterminedAndNeverZeroWide) {
+  // The index tip seen only in recovered views (detected false): they move the fit, but nothing
+  // the palm detector found pins the DIP, so its angle is not known, not known exactly.
+  const auto views = testing::arc_of_cameras(16);
+  const HandParameters truth = testing::test_hand(30, 45, 20, 15, 20);
+  std::mt19937 rng(6);
+  Observations obs = project(views, truth, 0.5, rng);
+  for (auto& o : obs[8]) o.detected = false;
+  const auto fit = fit_hand(views, obs, {}, {}, perturbed_start(truth, 2, rng), Handedness::kRight, {});
+  ASSERT_TRUE(fit.fitted) << fit.failure;
+  const auto dip = fit.interval({Finger::kIndex, Joint::kDIP}, AngleDefinition::kAnatomical);
+  ASSERT_TRUE(dip.has_value());
+  EXPECT_EQ(dip->qc, "not determined by the views (the fit's covariance leaves it free)");
+  EXPECT_LT(std::abs(dip->angle_deg - true_angle(truth, {Finger::kIndex, Joint::kDIP})), 1.0);
+  // Every other joint keeps a real interval.
+  for (const JointId& j : measured_joints()) {
+    const auto i = fit.interval(j, AngleDefinition::kAnatomical);
+    ASSERT_TRUE(i.has_value());
+    if (j == JointId{Finger::kIndex, Joint::kDIP}) continue;
+    EXPECT_EQ(i->qc, "ok") << finger_name(j.finger) << " " << joint_name(j.joint);
+    EXPECT_GT(i->high_deg - i->low_deg, 0.05);
+  }
+}
+
 TEST(HandFit, NoisyViewsAndOutlierViewsDoNotPullTheHand) {
   const auto views = testing::arc_of_cameras(20);
   const HandParameters truth = testing::test_hand(30, 70, 40, 15, 35);

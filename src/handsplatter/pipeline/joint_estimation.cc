@@ -1,6 +1,7 @@
 #include "handsplatter/pipeline/joint_estimation.h"
 
 #include <cmath>
+#include <set>
 #include <sstream>
 
 #include "handsplatter/core/error.h"
@@ -57,6 +58,9 @@ void JointQcOptions::check() const {
     throw OptionError("the mask agreement must be in [0, 1]", &min_mask_agreement, "JointQcOptions::min_mask_agreement");
   }
   if (min_views < 2) throw OptionError("at least 2 views are needed", &min_views, "JointQcOptions::min_views");
+  if (min_detected_views < 2) {
+    throw OptionError("at least 2 detected views are needed", &min_detected_views, "JointQcOptions::min_detected_views");
+  }
   if (!(min_view_share >= 0 && min_view_share <= 1)) {
     throw OptionError("the share of agreeing views must be in [0, 1]", &min_view_share, "JointQcOptions::min_view_share");
   }
@@ -66,8 +70,22 @@ std::array<std::vector<LandmarkObservation>, 21> observations_by_landmark(
     const std::vector<ViewObservation>& views) {
   std::array<std::vector<LandmarkObservation>, 21> out;
   for (const auto& v : views) {
-    for (int l = 0; l < 21; ++l) out[l].push_back({v.view, v.pixels[l], v.presence});
+    for (int l = 0; l < 21; ++l) out[l].push_back({v.view, v.pixels[l], v.presence, v.detected});
   }
+  return out;
+}
+
+DetectedViews detected_views(const std::array<std::vector<LandmarkObservation>, 21>& observations) {
+  DetectedViews out;
+  std::set<int> observed, detected;
+  for (const auto& per_landmark : observations) {
+    for (const auto& o : per_landmark) {
+      observed.insert(o.view);
+      if (o.detected) detected.insert(o.view);
+    }
+  }
+  out.observed = static_cast<int>(observed.size());
+  out.detected = static_cast<int>(detected.size());
   return out;
 }
 
@@ -119,6 +137,17 @@ HandEstimate estimate_hand(Triangulation triangulation, Refinement refinement,
   HandEstimate estimate;
   estimate.triangulation = triangulation;
   estimate.refinement = refinement;
+  const DetectedViews found = detected_views(observations);
+  if (found.detected < options.qc.min_detected_views) {
+    const std::string why = "the palm detector found the hand in only " + std::to_string(found.detected) +
+                            " of the " + std::to_string(views.size()) + " views (" +
+                            std::to_string(options.qc.min_detected_views) +
+                            " needed; the " + std::to_string(found.observed - found.detected) +
+                            " recovered views repeat their errors): photograph the hand again";
+    for (auto& p : estimate.points) p.qc = why;
+    estimate.failure = why;
+    return estimate;
+  }
   bool all_valid = true;
   for (int l = 0; l < 21; ++l) {
     PointEstimate& p = estimate.points[l];

@@ -41,11 +41,14 @@ struct EstimationMethod {
 };
 std::optional<EstimationMethod> estimation_method_from_name(std::string_view name);
 
-// One view's landmarks (pixels in its camera) and the landmark model's presence score.
+// One view's landmarks (pixels in its camera), the landmark model's presence score, and whether
+// the palm detector found the hand there (false: recovered from a neighbour's crop or by
+// projecting the hand, the landmark model's output on a crop the pipeline chose).
 struct ViewObservation {
   int view = 0;
   std::array<Eigen::Vector2d, 21> pixels;
   double presence = 1;
+  bool detected = true;
 };
 
 struct JointQcOptions {
@@ -56,9 +59,20 @@ struct JointQcOptions {
   // curled or hidden finger gets landmarks that disagree from view to view, and a handful that
   // happen to agree give a confident wrong point (BENCHMARKS.md, accuracy: QC).
   double min_view_share = 0.25;
+  // Views in which the palm detector itself found the hand. Recovered views are the landmark
+  // model's output on crops chosen from the found ones and repeat their errors, so a hand found
+  // in fewer views than this is not measured at all, by any method (BENCHMARKS.md, issue 33).
+  int min_detected_views = 4;
   void check() const;
 };
-HS_DESCRIBE(JointQcOptions, max_reprojection_px, min_mask_agreement, min_views, min_view_share)
+HS_DESCRIBE(JointQcOptions, max_reprojection_px, min_mask_agreement, min_views, min_view_share,
+            min_detected_views)
+
+// Views that observe the hand, and of them those the palm detector found.
+struct DetectedViews {
+  int observed = 0, detected = 0;
+};
+DetectedViews detected_views(const std::array<std::vector<LandmarkObservation>, 21>& observations);
 
 struct JointEstimationOptions {
   PaperTriangulationOptions paper;
@@ -90,6 +104,7 @@ struct HandEstimate {
   Refinement refinement = Refinement::kNone;
   std::array<PointEstimate, 21> points;
   std::optional<handfit::HandFitResult> fit;  // kHandFit only
+  std::string failure;  // why no point of the hand is measured (its every point says it too)
 };
 
 // Observations regrouped per landmark, the form the triangulators take.

@@ -314,5 +314,62 @@ TEST(JointEstimation, AFailedHandFitGivesItsReasonOncePerJoint) {
   }
 }
 
+// Issue 33's situation: the palm detector found the hand in a few views and the rest were
+// recovered from them (the landmark model run on crops the pipeline chose), every recovered
+// view agreeing with the detected ones. Each method must refuse the hand, with the reason.
+TEST(JointEstimation, AHandTheDetectorFoundInTooFewViewsIsNotMeasuredByAnyMethod) {
+  Scene scene(1.0);
+  for (auto& o : scene.observations) o.detected = o.view < 3;  // 3 found, 13 recovered
+  for (Refinement r : {Refinement::kNone, Refinement::kHandFit}) {
+    const auto hand = estimate_hand(Triangulation::kRobust, r, scene.views,
+                                    observations_by_landmark(scene.observations), scene.masks, {},
+                                    nullptr, Handedness::kRight, JointEstimationOptions{});
+    EXPECT_NE(hand.failure.find("found the hand in only 3 of the 16 views (4 needed"), std::string::npos)
+        << hand.failure;
+    for (const auto& row : angle_rows(hand, AngleDefinition::kAnatomical, Handedness::kRight, "s1")) {
+      EXPECT_FALSE(row.angle_deg) << row.qc;
+      EXPECT_EQ(row.qc, hand.failure);
+    }
+  }
+  // With one more detected view it is measured, and no interval is zero or misses the truth by
+  // more than its own width.
+  for (auto& o : scene.observations) o.detected = o.view < 4;
+  const auto hand = estimate_hand(Triangulation::kRobust, Refinement::kHandFit, scene.views,
+                                  observations_by_landmark(scene.observations), scene.masks, {},
+                                  nullptr, Handedness::kRight, JointEstimationOptions{});
+  EXPECT_TRUE(hand.failure.empty());
+  for (const auto& row : angle_rows(hand, AngleDefinition::kAnatomical, Handedness::kRight, "s1")) {
+    ASSERT_TRUE(row.ci95_low && row.ci95_high) << row.qc;
+    EXPECT_GT(*row.ci95_high - *row.ci95_low, 0.1);
+    if (!row.angle_deg) continue;
+    const double truth = *joint_angle_deg(scene.truth, row.joint, AngleDefinition::kAnatomical,
+                                          Handedness::kRight);
+    EXPECT_LT(std::abs(*row.angle_deg - truth), *row.ci95_high - *row.ci95_low)
+        << finger_name(row.joint.finger) << " " << joint_name(row.joint.joint);
+  }
+}
+
+TEST(JointEstimation, RecoveredViewsMoveTheFitButAddNoCertainty) {
+  Scene scene(1.0);
+  auto fit_with = [&](int detected) {
+    for (auto& o : scene.observations) o.detected = o.view < detected;
+    return estimate_hand(Triangulation::kRobust, Refinement::kHandFit, scene.views,
+                         observations_by_landmark(scene.observations), scene.masks, {}, nullptr,
+                         Handedness::kRight, JointEstimationOptions{});
+  };
+  const auto all = fit_with(16), few = fit_with(5);
+  ASSERT_TRUE(all.fit && all.fit->fitted && few.fit && few.fit->fitted);
+  // The same solution (the detected flag weighs nothing in the fit itself) ...
+  for (int l = 0; l < 21; ++l) EXPECT_LT((all.fit->joints[l] - few.fit->joints[l]).norm(), 1e-9);
+  // ... with intervals as wide as five views give, not sixteen.
+  for (const JointId& joint : measured_joints()) {
+    const auto a = all.fit->interval(joint, AngleDefinition::kAnatomical);
+    const auto f = few.fit->interval(joint, AngleDefinition::kAnatomical);
+    ASSERT_TRUE(a && f);
+    EXPECT_GT(f->high_deg - f->low_deg, 1.3 * (a->high_deg - a->low_deg))
+        << finger_name(joint.finger) << " " << joint_name(joint.joint);
+  }
+}
+
 }  // namespace
 }  // namespace hs

@@ -17,7 +17,8 @@ std::vector<ViewObservation> view_observations(const JointInputs& inputs) {
     if (!inputs.landmarks[v].found()) continue;
     observations.push_back({static_cast<int>(v),
                             inputs.landmarks[v].pixels(inputs.image_width[v], inputs.image_height[v]),
-                            inputs.landmarks[v].hand.presence});
+                            inputs.landmarks[v].hand.presence,
+                            inputs.landmarks[v].source == LandmarkSource::kDetected});
   }
   return observations;
 }

@@ -22,6 +22,7 @@
 #include "handsplatter/pipeline/registered_views.h"
 #include "handsplatter/pipeline/report_figures.h"
 #include "handsplatter/pipeline/workspace.h"
+#include "handsplatter/reconstruct/capture_spread.h"
 #include "handsplatter/report/measure_report.h"
 #include "handsplatter/splat/sh.h"
 
@@ -597,6 +598,23 @@ ResultAngle result_angle(const MeasuredAngle& r) {
           .qc = r.qc};
 }
 
+// The capture's own checks (report/measure_result.h ResultCapture), each problem also a warning.
+ResultCapture capture_check(const RunState& s, const MeasureOptions& o) {
+  const CaptureSpread spread = capture_spread(s.joint.registered.views);
+  ResultCapture capture{.views = spread.views, .positions = spread.positions, .arc_deg = spread.arc_deg};
+  for (const ViewLandmarks& v : s.joint.landmarks) capture.detected += v.source == LandmarkSource::kDetected;
+  if (const auto problem = capture_problem(spread)) capture.problems.push_back(*problem);
+  if (capture.detected < o.joints.qc.min_detected_views) {
+    capture.problems.push_back(
+        "the palm detector found the hand in only " + std::to_string(capture.detected) + " of the " +
+        std::to_string(spread.views) + " views (at least " + std::to_string(o.joints.qc.min_detected_views) +
+        " are needed; views recovered from others repeat their errors): photograph the hand "
+        "again, whole, in focus and well lit in every photo");
+  }
+  for (const std::string& p : capture.problems) log_warning("capture: " + p);
+  return capture;
+}
+
 MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::filesystem::path& photos) {
   const std::unique_ptr<DensityField> field = cloud_density(s.joint);
   const Handedness handedness = decide_handedness(s, o);
@@ -621,6 +639,7 @@ MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::fil
       if (t == o.triangulation && r == o.refinement) default_estimate = estimate;
     }
   }
+  result.capture = capture_check(s, o);
   const auto root = s.workspace.root();
   write_angles_csv(default_rows, root / "angles.csv");
   write_angles_csv(all_rows, root / "angles_all.csv");

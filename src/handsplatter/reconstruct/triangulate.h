@@ -23,6 +23,9 @@ struct LandmarkObservation {
   int view = 0;            // index into the views
   Eigen::Vector2d pixel;   // corner-origin pixels in that view's camera
   double confidence = 1;   // (0, 1]: the landmark model's presence score for the view
+  // Found by the palm detector in that view. false: recovered (the landmark model run on a crop
+  // taken from other views' results), so its error is not independent of theirs.
+  bool detected = true;
 };
 
 struct TriangulatedPoint {

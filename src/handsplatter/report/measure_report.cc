@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <cmath>
 #include <sstream>
 #include <vector>
 
@@ -22,6 +23,7 @@ th, td { border-bottom: 1px solid #ccc; padding: 0.25em 0.8em; text-align: left;
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 tr.excluded td { color: #a00; }
 .note { color: #555; font-size: 0.9em; }
+.capture-problems { border: 2px solid #a00; background: #fff4f4; padding: 0.4em 1em; }
 figure { display: inline-block; margin: 0.5em; vertical-align: top; max-width: 28em; }
 figure img { max-width: 100%; border: 1px solid #ccc; }
 pre { background: #f5f5f5; padding: 0.6em; overflow-x: auto; font-size: 0.85em; }
@@ -142,6 +144,15 @@ void video_section(std::ostringstream& out, const MeasureResult& result) {
   out << "</table>\n</details>\n";
 }
 
+// Above the angles, so that no number is read before what is wrong with the photos.
+void capture_section(std::ostringstream& out, const MeasureResult& result) {
+  if (result.capture.problems.empty()) return;
+  out << "<div class=\"capture-problems\"><p><strong>The photos cannot be trusted as they are:"
+         "</strong></p>\n<ul>\n";
+  for (const std::string& p : result.capture.problems) out << "<li>" << html_escape(p) << "</li>\n";
+  out << "</ul></div>\n";
+}
+
 void views_section(std::ostringstream& out, const MeasureResult& result) {
   const bool video = result.video.has_value();
   out << "<h2>" << (video ? "Frames and views" : "Photos and views") << "</h2>\n<ul>\n";
@@ -150,7 +161,9 @@ void views_section(std::ostringstream& out, const MeasureResult& result) {
     const json& p = stages["poses"];
     out << "<li>Camera poses (" << html_escape(text_of(p, "source")) << "): "
         << html_escape(text_of(p, "registered")) << " of " << html_escape(text_of(p, "total"))
-        << (video ? " frames" : " photos") << " registered.</li>\n";
+        << (video ? " frames" : " photos") << " registered, from " << result.capture.positions
+        << " camera positions spanning " << static_cast<int>(std::lround(result.capture.arc_deg))
+        << " degrees round the hand.</li>\n";
   }
   if (stages.contains("landmarks")) {
     const json& l = stages["landmarks"];
@@ -241,6 +254,7 @@ std::string measure_report_html(const MeasureResult& result, const std::vector<R
     out << "<p>" << html_escape(result.hand) << " hand"
         << (result.hand_source == "mediapipe" ? " (as MediaPipe saw it)" : "") << ".</p>\n";
   }
+  capture_section(out, result);
   angles_section(out, result);
   out << hand_view_section(result, cloud);
   figures_section(out, figures);

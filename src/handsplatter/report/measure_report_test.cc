@@ -50,6 +50,21 @@ TEST(MeasureReport, ShowsTheIntervalsOnlyWhenTheMethodGivesThem) {
   EXPECT_NE(html.find("not errors they share"), std::string::npos) << "what the interval leaves out";
 }
 
+TEST(MeasureReport, TheCapturesProblemsComeBeforeAnyAngle) {
+  MeasureResult result = example_result();
+  result.capture = {.views = 22, .positions = 18, .arc_deg = 171.4, .detected = 20};
+  std::string html = measure_report_html(result, {});
+  EXPECT_EQ(html.find("capture-problems\">"), std::string::npos) << "nothing wrong, no box";
+  EXPECT_NE(html.find("from 18 camera positions spanning 171 degrees"), std::string::npos);
+  result.capture.detected = 2;
+  result.capture.problems = {"the palm detector found the hand in only 2 of the 22 views <&>"};
+  html = measure_report_html(result, {});
+  const auto box = html.find("class=\"capture-problems\"");
+  ASSERT_NE(box, std::string::npos);
+  EXPECT_NE(html.find("only 2 of the 22 views &lt;&amp;&gt;"), std::string::npos);
+  EXPECT_LT(box, html.find("1 of 2 joints measured"));
+}
+
 TEST(MeasureReport, EscapesWhatCameFromTheUser) {
   const std::string html = measure_report_html(example_result(), {});
   EXPECT_EQ(html.find("<script>"), std::string::npos);

@@ -12,6 +12,14 @@ const std::vector<ResultPoint>* MeasureResult::default_points() const {
   return it == points.end() ? nullptr : &it->second;
 }
 
+std::optional<std::string> MeasureResult::nothing_measured() const {
+  for (const ResultAngle& a : angles) {
+    if (a.angle_deg) return std::nullopt;
+  }
+  if (!capture.problems.empty()) return capture.problems.front();
+  return angles.empty() ? std::string("no joint was measured") : angles.front().qc;
+}
+
 std::string measure_result_text(const MeasureResult& result) {
   return nlohmann::json(result).dump(2) + "\n";
 }

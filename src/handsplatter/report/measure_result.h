@@ -19,7 +19,7 @@
 namespace hs {
 
 // Bumped whenever a field changes meaning, is added or removed.
-inline constexpr int kMeasureResultFormat = 1;
+inline constexpr int kMeasureResultFormat = 2;
 
 // One joint's row of angles.csv (the default method).
 struct ResultAngle {
@@ -60,6 +60,18 @@ struct ResultHandFrame {
 };
 HS_DESCRIBE(ResultHandFrame, centroid, axis, length)
 
+// Whether the capture can be trusted at all, checked before any angle: how the registered
+// cameras spread round the hand (reconstruct/capture_spread.h) and in how many views the palm
+// detector itself found the hand. `problems`: each in words a user can act on; empty when none.
+struct ResultCapture {
+  int views = 0;          // registered
+  int positions = 0;      // distinct camera positions among them
+  double arc_deg = 0;     // the widest angle between two of them, seen from the hand
+  int detected = 0;       // views in which the palm detector found the hand
+  std::vector<std::string> problems;
+};
+HS_DESCRIBE(ResultCapture, views, positions, arc_deg, detected, problems)
+
 struct MeasureResult {
   int format = kMeasureResultFormat;
   std::string subject;
@@ -74,6 +86,7 @@ struct MeasureResult {
   std::string photos;                         // the photo folder or the video, absolute
   std::vector<std::string> skipped_photos;    // "<file>: <why>"
   std::optional<TakenFrames> video;           // when the input was a video
+  ResultCapture capture;
   // Each stage's own summary as its folder records it (e.g. poses: source, registered, total);
   // their fields differ by stage and by where the data came from.
   nlohmann::json stages = nlohmann::json::object();
@@ -83,10 +96,12 @@ struct MeasureResult {
 
   // The points of the default method (its "triangulation+refinement"), or null.
   const std::vector<ResultPoint>* default_points() const;
+  // When no joint has an angle: why, the capture's problems first, else the rows' first reason.
+  std::optional<std::string> nothing_measured() const;
 };
 HS_DESCRIBE(MeasureResult, format, subject, hand, hand_source, default_method, angles, points, views,
-            results_key, hand_frame, photos, skipped_photos, video, stages, timings_s, stages_reused,
-            options)
+            results_key, hand_frame, photos, skipped_photos, video, capture, stages, timings_s,
+            stages_reused, options)
 
 std::string measure_result_text(const MeasureResult& result);  // result.json's content
 MeasureResult parse_measure_result(const std::string& text, const std::string& where);

@@ -26,6 +26,8 @@ MeasureResult some_result() {
   r.hand_frame = ResultHandFrame{.centroid = {1, 2, 3}, .axis = {0, 0, 1}, .length = 0.2};
   r.photos = "/photos";
   r.skipped_photos = {"x.txt: not an image file"};
+  r.capture = {.views = 20, .positions = 2, .arc_deg = 6.5, .detected = 3,
+               .problems = {"the 20 registered views were taken from 2 positions"}};
   TakenFrames v;
   v.frames = {{3, 0.1, 0.2, "frame_00003.png"}};
   r.video = v;
@@ -60,6 +62,8 @@ TEST(MeasureResult, RoundTripsEveryField) {
   ASSERT_TRUE(back.video.has_value());
   EXPECT_EQ(back.video->frames[0].name, "frame_00003.png");
   EXPECT_TRUE(back.stages_reused.at("poses"));
+  EXPECT_EQ(back.capture.problems, r.capture.problems);
+  EXPECT_EQ(back.capture.arc_deg, 6.5);
   // Empty optionals are written as null, so a reader sees every field.
   EXPECT_TRUE(json::parse(measure_result_text(MeasureResult{})).at("video").is_null());
 }
@@ -70,10 +74,12 @@ TEST(MeasureResult, RefusesAnotherVersionOrAHandEditedFileNamingIt) {
   EXPECT_NE(error_of("[1, 2]").find("not a JSON object"), std::string::npos);
   json old = j;
   old.erase("format");  // what every HandSplatter before the format field wrote
-  EXPECT_NE(error_of(old.dump()).find("another HandSplatter version (format none; this one reads 1)"),
+  EXPECT_NE(error_of(old.dump()).find("another HandSplatter version (format none; this one reads 2)"),
             std::string::npos);
-  old["format"] = 2;
-  EXPECT_NE(error_of(old.dump()).find("format 2"), std::string::npos);
+  old["format"] = 1;  // before the capture's checks
+  EXPECT_NE(error_of(old.dump()).find("format 1"), std::string::npos);
+  old["format"] = 3;
+  EXPECT_NE(error_of(old.dump()).find("format 3"), std::string::npos);
   json edited = j;
   edited.erase("angles");
   EXPECT_NE(error_of(edited.dump()).find("angles"), std::string::npos);
