@@ -40,16 +40,21 @@ for name in $subjects; do
   fi
   [[ -n $input ]] || { echo "measure_cohort.sh: $dir has neither images/ nor a video" >&2; exit 1; }
   echo "== $name ($hand hand)" >&2
-  /usr/bin/time -f '%e %U %S' -o "$out/measure/$name.time" \
+  # Exit 1 with a whole workspace is a hand measured with no joint (its reasons are in
+  # angles.csv); without result.json the run itself failed and the subject is left out.
+  if ! /usr/bin/time -f '%e %U %S' -o "$out/measure/$name.time" \
     "$HS" --quiet measure "$input" --out "$out/measure/$name" --subject "$name" --hand "$hand" "$@" \
-    > "$out/measure/$name.log"
+    > "$out/measure/$name.log" 2>&1; then
+    echo "measure_cohort.sh: $name: measure failed: $(tail -n 1 "$out/measure/$name.log")" >&2
+    [[ -f $out/measure/$name/result.json ]] || continue
+  fi
   "$HS" inspect --json --truth "$dir/truth" "$out/measure/$name/poses/sparse" > "$out/measure/$name.poses.json"
   python3 - "$out/measure/$name" "$name" >> "$out/runs.csv" <<'PY'
 import json, sys
 ws, name = sys.argv[1:]
 r = json.load(open(ws + "/result.json"))
 views = len(r["stages"]["images"]["names"])  # the photos, or the frames taken from a video
-wall, user, system = (float(x) for x in open(ws + ".time").read().split())
+wall, user, system = (float(x) for x in open(ws + ".time").read().split()[-3:])  # after any "Command exited" line
 e = json.load(open(ws + ".poses.json"))["pose_error"]
 print(f"{name},{r['stages']['poses']['registered']},{views},{r['timings_s']['poses']:.1f},{wall:.1f},"
       f"{user + system:.1f},{e['median_centre_error']:.2f},{e['max_centre_error']:.2f},"
