@@ -109,4 +109,33 @@ assert r["options"]["joints"]["qc"]["min_views"] == 3, r["options"]["joints"]["q
 assert all(r["stages_reused"][s] for s in ("images", "poses", "landmarks", "masks")), r["stages_reused"]
 PY
 check "demo: --help" 0 "$bin" demo --help
+# Issue 33: ten photos from two camera positions (a stereo pair's frames) are refused with what is
+# wrong with the capture, and the run exits 1 because no joint could be measured.
+mkdir -p "$measure_tmp/pair"
+python3 - "$measure_tmp/pair" <<'PY'
+import json, math, sys
+frames = []
+for i in range(10):
+    x = -0.2 if i % 2 == 0 else 0.2                # two cameras, 10% of the distance apart
+    c = (x, 0.0, 4.0)
+    # OpenGL camera-to-world looking at the origin (-z forward, +y up).
+    f = [-v / math.sqrt(sum(w * w for w in c)) for v in c]
+    r = [f[2], 0.0, -f[0]]; n = math.sqrt(sum(v * v for v in r)); r = [v / n for v in r]
+    u = [r[1] * f[2] - r[2] * f[1], r[2] * f[0] - r[0] * f[2], r[0] * f[1] - r[1] * f[0]]
+    m = [[r[k], u[k], -f[k], c[k]] for k in range(3)] + [[0, 0, 0, 1]]
+    frames.append({"file_path": f"images/view_{i:02d}.jpg", "transform_matrix": m})
+json.dump({"fl_x": 700, "fl_y": 700, "cx": 386, "cy": 359.5, "w": 772, "h": 719, "frames": frames},
+          open(sys.argv[1] + "/transforms.json", "w"))
+PY
+mkdir -p "$measure_tmp/pair/images"
+for i in 0 1 2 3 4 5 6 7 8 9; do  # ten frames, each its own file (a copy would be skipped)
+  convert "$(dirname "$0")"/../../src/handsplatter/hands/testdata/thumbs_up_rot-35_772x719.jpg \
+    -quality $((80 + i)) "$measure_tmp/pair/images/view_0$i.jpg"
+done
+check "measure: photos from two positions" 1 "$bin" -q measure "$measure_tmp/pair/images" --out "$measure_tmp/pair_out" \
+  --transforms "$measure_tmp/pair/transforms.json" --hand right
+grep -q "^handsplatter: no joint could be measured: the 10 registered views were taken from 2 positions spanning [0-9]* degrees.*180 degree arc" /tmp/hs_cli_err.$$ \
+  || { echo "FAIL: measure: the two-position capture's message"; cat /tmp/hs_cli_err.$$; fail=1; }
+grep -q "2 positions" "$measure_tmp/pair_out/angles.csv" && [[ -f $measure_tmp/pair_out/report.html ]] \
+  || { echo "FAIL: measure: the two-position capture's reasons in angles.csv"; fail=1; }
 rm -rf "$measure_tmp"

@@ -640,6 +640,16 @@ MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::fil
     }
   }
   result.capture = capture_check(s, o);
+  // Cameras from too few places triangulate nothing a clinician may use, however well the
+  // points happen to agree: every joint of every method says why.
+  if (const auto problem = capture_problem(capture_spread(s.joint.registered.views))) {
+    for (auto* rows : {&all_rows, &default_rows}) {
+      for (MeasuredAngle& row : *rows) {
+        row.angle_deg.reset();
+        row.qc = *problem;
+      }
+    }
+  }
   const auto root = s.workspace.root();
   write_angles_csv(default_rows, root / "angles.csv");
   write_angles_csv(all_rows, root / "angles_all.csv");
