@@ -193,6 +193,38 @@ TEST(Angles, RealPhotosThumbsReadWhatThePhotosShow) {
   EXPECT_LT(thumb("thumb_up_640x521.jpg", Joint::kIP), 0);
 }
 
+TEST(Angles, RealPhotosFingersReadWhatThePhotosShow) {
+  // The fingers' rule, on the same real photos: a curled finger's PIP reads flexed, a straight
+  // one near 0. Each photo's side as the photo shows it (MediaPipe labels the un-mirrored image:
+  // "Left" is a right hand).
+  const auto photos = real_world_landmarks();
+  auto pip = [&](const std::string& photo, Handedness hand, Finger finger) {
+    return joint_angle_deg(photos.at(photo), {finger, Joint::kPIP}, AngleDefinition::kAnatomical, hand)
+        .value_or(NAN);
+  };
+  const std::vector<Finger> fingers = {Finger::kIndex, Finger::kMiddle, Finger::kRing, Finger::kSmall};
+  // Thumbs up: every finger curled into the fist (PIPs read 74-112).
+  for (const auto& [photo, hand] : std::vector<std::pair<std::string, Handedness>>{
+           {"thumbs_up_1920x1280.png", Handedness::kRight},
+           {"thumb_up_640x521.jpg", Handedness::kLeft},
+           {"hand_640x427.jpg", Handedness::kRight}}) {
+    for (Finger f : fingers) EXPECT_GT(pip(photo, hand, f), 60) << photo << " " << finger_name(f);
+  }
+  // pointing_up.jpg (a left hand): the index straight (reads 4), the others curled (84-93).
+  EXPECT_LT(std::abs(pip("pointing_up.jpg", Handedness::kLeft, Finger::kIndex)), 20);
+  for (Finger f : {Finger::kMiddle, Finger::kRing, Finger::kSmall}) {
+    EXPECT_GT(pip("pointing_up.jpg", Handedness::kLeft, f), 60) << finger_name(f);
+  }
+  // victory.jpg (a right hand): index and middle straight in the V (-4, 11), ring and small
+  // curled under the thumb (95, 92).
+  for (Finger f : {Finger::kIndex, Finger::kMiddle}) {
+    EXPECT_LT(std::abs(pip("victory.jpg", Handedness::kRight, f)), 20) << finger_name(f);
+  }
+  for (Finger f : {Finger::kRing, Finger::kSmall}) {
+    EXPECT_GT(pip("victory.jpg", Handedness::kRight, f), 60) << finger_name(f);
+  }
+}
+
 TEST(Angles, AnatomicalKeepsItsSignInAFist) {
   // Past 90 degrees of MCP + PIP the middle phalanx points into the palm: the DIP's flexion must
   // still read positive (a plane spanned by that bone and the palm normal would flip it).

@@ -99,9 +99,9 @@ double beyond_range_deg(const HandParameters& p, JointId joint) {
 }
 
 // A palm whose small MCP lies within this many palm lengths (wrist to middle MCP) of the line
-// from the wrist to the index MCP is no palm: an adult's lies 0.4-0.5 from it (the MCPs span about
-// half a palm length across; Buchholz et al. 1992), and a collapsed one leaves the palm's normal,
-// and every finger's hinge with it, undefined.
+// from the wrist to the index MCP is no palm: MediaPipe's world landmarks of five real photos
+// put it 0.42-0.63 from that line (goniometry/testdata), and a collapsed one leaves the palm's
+// normal, and every finger's hinge with it, undefined.
 constexpr double kLeastPalmWidth = 0.2;
 
 std::optional<std::string> degenerate_palm(const HandParameters& p) {
@@ -114,7 +114,7 @@ std::optional<std::string> degenerate_palm(const HandParameters& p) {
   char why[200];
   std::snprintf(why, sizeof why,
                 "the fitted palm is degenerate (its small MCP lies %.2f palm lengths from the "
-                "wrist-index line, a real palm's about 0.45): the views do not show the palm",
+                "wrist-index line, a real palm's 0.4-0.6): the views do not show the palm",
                 length > 0 ? width / length : 0.0);
   return std::string(why);
 }
