@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <limits>
+#include <map>
 #include <set>
 
 #include "handsplatter/core/error.h"
@@ -128,8 +129,11 @@ TEST(Anatomy, RandomHandsKeepTheirSkinWhole) {
   // more often than the model's own proportions do, extended and relaxed. In a fist, thicker
   // fingers press into each other and the palm (skinning knows no contact), so a few more
   // crossings are allowed there.
-  for (Handedness hand : {Handedness::kLeft, Handedness::kRight}) {
-    const HandAsset asset = load_hand_asset(hand);
+  for (const auto& [model, hand] : {std::pair{HandMesh::kWebXR, Handedness::kLeft},
+                                    std::pair{HandMesh::kWebXR, Handedness::kRight},
+                                    std::pair{HandMesh::kMakeHuman, Handedness::kLeft}}) {
+    SCOPED_TRACE(hand_mesh_name(model));
+    const HandAsset asset = load_hand_asset(hand, model);
     const HandRig plain(asset, SubjectShape{});
     const std::array<std::string, 3> poses = {"extended", "rest", "fist"};
     std::array<int, 3> baseline_n{};
@@ -163,10 +167,70 @@ TEST(Anatomy, RandomHandsKeepTheirSkinWhole) {
         const double allowed = poses[p] == "fist" ? 1.4 : 1.1;
         EXPECT_LE(crossings, allowed * baseline_n[p] + 2)
             << poses[p] << " anatomy " << k << " (the model's own: " << baseline_n[p] << ")";
-        std::printf("%s %s anatomy %d: %d crossing edges (model %d)\n",
+        std::printf("%s %s %s anatomy %d: %d crossing edges (model %d)\n",
+                    std::string(hand_mesh_name(model)).c_str(),
                     std::string(handedness_name(hand)).c_str(), poses[p].c_str(), k, crossings,
                     baseline_n[p]);
       }
+    }
+  }
+}
+
+TEST(Anatomy, EveryPoseFamilyBendsBothModelsWhereTheirJointsAre) {
+  // Both hand models through every clinical pose: the skin stays whole across the knuckles (no
+  // edge torn to far beyond its bind length or crushed to nothing: linear blend skinning reaches
+  // x0.03-x3.9 at the knuckles of a fist in both), no fingertip goes through the plane of the
+  // palm's joints in a fist (MakeHuman's fingertips stop 5 mm palmar of it, inside the palm's
+  // flesh, the WebXR hand's 19 mm: BENCHMARKS.md, synth), the thumb reaches toward the fingers
+  // in opposition and lies on them in a fist, and the posed skin crosses itself about as often
+  // as the other model's does (skinning knows no contact; a fist has hundreds in both).
+  const std::vector<std::string> poses = {"extended", "rest", "fist", "hook", "tabletop",
+                                          "claw", "isolated", "opposition"};
+  std::map<std::string, int> webxr_crossings;
+  for (HandMesh model : {HandMesh::kWebXR, HandMesh::kMakeHuman}) {
+    const HandAsset asset = load_hand_asset(Handedness::kRight, model);
+    const HandRig rig(asset, SubjectShape{});
+    double extended_thumb = 0;
+    for (const std::string& pose : poses) {
+      const std::string at = std::string(hand_mesh_name(model)) + " " + pose;
+      const PosedHand posed = rig.pose(named_pose(pose, rig.bind_angles()));
+      double most = 0, least = 1e9;
+      for (const auto& f : asset.faces) {
+        for (int e = 0; e < 3; ++e) {
+          const double before = (asset.vertices[f[e]] - asset.vertices[f[(e + 1) % 3]]).norm();
+          if (before < 0.2) continue;
+          const double after = (posed.vertices[f[e]] - posed.vertices[f[(e + 1) % 3]]).norm();
+          most = std::max(most, after / before);
+          least = std::min(least, after / before);
+        }
+      }
+      EXPECT_LT(most, 4.0) << at;
+      EXPECT_GT(least, 0.02) << at;
+      const auto& J = posed.joints;
+      double deepest = 1e9;  // the fingertips' height over the palm's joint plane, palmar +
+      for (int f = 1; f < kFingerCount; ++f) {
+        const int tip = finger_first_joint(static_cast<Finger>(f)) + 4;
+        deepest = std::min(deepest, (J[tip] - J[0]).dot(rig.palmar_normal()));
+      }
+      if (pose == "fist") EXPECT_GT(deepest, 0.0) << at;
+      double thumb_to_fingers = 1e9;  // the thumb tip to the nearest finger bone
+      for (int f = 1; f < kFingerCount; ++f) {
+        for (int j = 1; j < 4; ++j) {
+          const int a = finger_first_joint(static_cast<Finger>(f)) + j;
+          const Eigen::Vector3d ab = J[a + 1] - J[a];
+          const double t = std::clamp((J[4] - J[a]).dot(ab) / ab.squaredNorm(), 0.0, 1.0);
+          thumb_to_fingers = std::min(thumb_to_fingers, (J[a] + t * ab - J[4]).norm());
+        }
+      }
+      if (pose == "extended") extended_thumb = thumb_to_fingers;
+      if (pose == "opposition") EXPECT_LT(thumb_to_fingers, extended_thumb - 10) << at;
+      if (pose == "fist") EXPECT_LT(thumb_to_fingers, 15.0) << at;
+      const int crossings = crossing_edges(posed.vertices, asset.faces);
+      if (model == HandMesh::kWebXR) webxr_crossings[pose] = crossings;
+      else EXPECT_LE(crossings, 2 * webxr_crossings[pose] + 80) << at;
+      std::printf("%s: edges x%.2f..x%.2f, fingertips %.1f mm over the palm's joints, thumb tip "
+                  "%.1f mm from a finger, %d crossing edges\n", at.c_str(), least, most, deepest,
+                  thumb_to_fingers, crossings);
     }
   }
 }

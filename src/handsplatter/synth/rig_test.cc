@@ -215,29 +215,32 @@ TEST(HandRig, BindAnglesReproduceTheBindPoseExceptHingeAbduction) {
   }
 }
 
-TEST(HandRig, SubjectShapeScalesBonesAsAsked) {
-  const HandAsset asset = load_hand_asset(Handedness::kLeft);
-  SubjectShape shape;
-  shape.scale = 1.1;
-  shape.anatomy.bone_length[2][1] = 0.9;  // middle proximal phalanx
-  shape.anatomy.bone_length[2][0] = 1.2;  // middle metacarpal
-  shape.anatomy.bone_length[0][2] = 0.8;  // thumb distal
-  const HandRig plain(asset, SubjectShape{});
-  const HandRig shaped(asset, shape);
-  const auto bone = [](const HandRig& rig, int a, int b) {
-    return (rig.bind().bind_joints[b] - rig.bind().bind_joints[a]).norm();
-  };
-  EXPECT_NEAR(bone(shaped, 11, 12), bone(plain, 11, 12) * 1.1 * 0.9, 1e-9);
-  EXPECT_NEAR(bone(shaped, 10, 11), bone(plain, 10, 11) * 1.1 * 1.2, 1e-9);
-  EXPECT_NEAR(bone(shaped, 12, 13), bone(plain, 12, 13) * 1.1, 1e-9);
-  EXPECT_NEAR(bone(shaped, 3, 4), bone(plain, 3, 4) * 1.1 * 0.8, 1e-9);
-  EXPECT_NEAR(bone(shaped, 6, 7), bone(plain, 6, 7) * 1.1, 1e-9);
-  // The posed skeleton keeps the new lengths, and the angles still measure back.
-  JointAngles a = shaped.bind_angles();
-  a.flexion[2] = {40, 60, 30};
-  const PosedHand posed = shaped.pose(a);
-  EXPECT_NEAR((posed.joints[12] - posed.joints[11]).norm(), bone(plain, 11, 12) * 1.1 * 0.9, 1e-9);
-  EXPECT_NEAR(shaped.measure(posed).flexion[2][1], 60.0, 0.01);
+TEST(HandRig, SubjectShapeScalesBonesAsAskedOnBothModels) {
+  for (HandMesh model : kModels) {
+    SCOPED_TRACE(hand_mesh_name(model));
+    const HandAsset asset = load_hand_asset(Handedness::kLeft, model);
+    SubjectShape shape;
+    shape.scale = 1.1;
+    shape.anatomy.bone_length[2][1] = 0.9;  // middle proximal phalanx
+    shape.anatomy.bone_length[2][0] = 1.2;  // middle metacarpal
+    shape.anatomy.bone_length[0][2] = 0.8;  // thumb distal
+    const HandRig plain(asset, SubjectShape{});
+    const HandRig shaped(asset, shape);
+    const auto bone = [](const HandRig& rig, int a, int b) {
+      return (rig.bind().bind_joints[b] - rig.bind().bind_joints[a]).norm();
+    };
+    EXPECT_NEAR(bone(shaped, 11, 12), bone(plain, 11, 12) * 1.1 * 0.9, 1e-9);
+    EXPECT_NEAR(bone(shaped, 10, 11), bone(plain, 10, 11) * 1.1 * 1.2, 1e-9);
+    EXPECT_NEAR(bone(shaped, 12, 13), bone(plain, 12, 13) * 1.1, 1e-9);
+    EXPECT_NEAR(bone(shaped, 3, 4), bone(plain, 3, 4) * 1.1 * 0.8, 1e-9);
+    EXPECT_NEAR(bone(shaped, 6, 7), bone(plain, 6, 7) * 1.1, 1e-9);
+    // The posed skeleton keeps the new lengths, and the angles still measure back.
+    JointAngles a = shaped.bind_angles();
+    a.flexion[2] = {40, 60, 30};
+    const PosedHand posed = shaped.pose(a);
+    EXPECT_NEAR((posed.joints[12] - posed.joints[11]).norm(), bone(plain, 11, 12) * 1.1 * 0.9, 1e-9);
+    EXPECT_NEAR(shaped.measure(posed).flexion[2][1], 60.0, 0.01);
+  }
 }
 
 TEST(HandRig, PrintsTheBindAnglesForTheRecord) {
