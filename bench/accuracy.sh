@@ -3,11 +3,13 @@
 # over a synthetic cohort, scored against the cohort's true angles.
 #
 #   bench/accuracy.sh OUT [--n 20] [--seed 7] [--size 960x720] [--samples 3] [--realism clinic]
-#                     [--anatomy random] [--mix clinical] [--factors K] [-- MEASURE OPTIONS]
+#                     [--anatomy random] [--mix clinical] [--model webxr] [--factors K]
+#                     [-- MEASURE OPTIONS]
 #
 # The cohort is clinic-like by default: varied anatomy, the clinical poses each drawn per subject,
 # hand-held phone captures of a live hand in varied settings (`synth-cohort --help`). --n 0 skips
-# it (e.g. to run only the factors).
+# it (e.g. to run only the factors). --model makehuman renders MakeHuman's hand instead of the
+# WebXR one (mixed: the two in turn); the same --seed gives the same subjects, poses and cameras.
 # With --factors K, each realism factor is also measured on its own: K subjects (the same hands
 # and poses in every group) rendered as the studio did with default anatomy ("none"), then with
 # only one of anatomy, handheld, phone, tremor, setting; OUT/factors/F/ like OUT itself.
@@ -31,12 +33,12 @@ set -euo pipefail
 HS=${HS:-build/handsplatter}
 usage() {
   echo "usage: bench/accuracy.sh OUT [--n N] [--seed S] [--size WxH] [--samples K] [--realism R]" \
-       "[--anatomy A] [--mix M] [--factors K] [-- MEASURE OPTIONS]" >&2
+       "[--anatomy A] [--mix M] [--model webxr|makehuman|mixed] [--factors K] [-- MEASURE OPTIONS]" >&2
   exit 2
 }
 [[ $# -ge 1 ]] || usage
 OUT=$1; shift
-N=20 SEED=7 SIZE=960x720 SAMPLES=3 REALISM=clinic ANATOMY=random MIX=clinical FACTORS=0
+N=20 SEED=7 SIZE=960x720 SAMPLES=3 REALISM=clinic ANATOMY=random MIX=clinical MODEL=webxr FACTORS=0
 CORES=${CORES:-$(nproc)}
 while [[ $# -gt 0 ]]; do
   case $1 in
@@ -47,6 +49,7 @@ while [[ $# -gt 0 ]]; do
     --realism) REALISM=$2; shift 2 ;;
     --anatomy) ANATOMY=$2; shift 2 ;;
     --mix) MIX=$2; shift 2 ;;
+    --model) MODEL=$2; shift 2 ;;
     --factors) FACTORS=$2; shift 2 ;;
     --) shift; break ;;
     *) usage ;;
@@ -63,7 +66,7 @@ render() {
   [[ -f $1/truth_angles.csv ]] && return
   rm -rf "$1"
   "$HS" synth-cohort --n "$2" --seed "$SEED" --size "$SIZE" --samples "$SAMPLES" --realism "$3" \
-    --anatomy "$4" --mix "$MIX" --out "$1"
+    --anatomy "$4" --mix "$MIX" --model "$MODEL" --out "$1"
 }
 
 # measure_all COHORT OUTDIR: the cohort (its study.csv) through the study workflow into
@@ -197,7 +200,7 @@ row() {  # agreement.csv grouping -> markdown rows (a dash row when there is not
     }' "$1"
 }
 {
-  echo "Cohort: $COHORT ($(ls -d "$COHORT"/subject_*/ | wc -l) subjects, realism $REALISM, anatomy $ANATOMY, mix $MIX); measured: ${#tables[@]}; failures: $(wc -l < "$OUT/failures.txt")"
+  echo "Cohort: $COHORT ($(ls -d "$COHORT"/subject_*/ | wc -l) subjects, hand model $MODEL, realism $REALISM, anatomy $ANATOMY, mix $MIX); measured: ${#tables[@]}; failures: $(wc -l < "$OUT/failures.txt")"
   echo "COLMAP: $(registration "$OUT")"
   python3 - "$OUT/pose_accuracy.csv" <<'PY'
 import csv, statistics, sys
