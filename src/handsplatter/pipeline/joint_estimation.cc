@@ -139,11 +139,13 @@ HandEstimate estimate_hand(Triangulation triangulation, Refinement refinement,
   estimate.refinement = refinement;
   const DetectedViews found = detected_views(observations);
   if (found.detected < options.qc.min_detected_views) {
-    const std::string why = "the palm detector found the hand in only " + std::to_string(found.detected) +
-                            " of the " + std::to_string(views.size()) + " views (" +
-                            std::to_string(options.qc.min_detected_views) +
-                            " needed; the " + std::to_string(found.observed - found.detected) +
-                            " recovered views repeat their errors): photograph the hand again";
+    const int recovered = found.observed - found.detected;
+    const std::string why =
+        "the palm detector found the hand in only " + std::to_string(found.detected) + " of the " +
+        std::to_string(views.size()) + " views (" + std::to_string(options.qc.min_detected_views) +
+        " needed" +
+        (recovered > 0 ? "; the " + std::to_string(recovered) + " views recovered from them repeat their errors" : "") +
+        "): photograph the hand again";
     for (auto& p : estimate.points) p.qc = why;
     estimate.failure = why;
     return estimate;
