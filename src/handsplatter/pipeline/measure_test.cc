@@ -75,6 +75,12 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
   }
   EXPECT_EQ(figures, 3u) << "the first, middle and last view with a hand";
   EXPECT_EQ(result.stages["poses"]["registered"], 24);
+  // A capture walked along the arc passes its own checks, and result.json says how it spread.
+  EXPECT_EQ(result.capture.views, 24);
+  EXPECT_GE(result.capture.positions, 20);
+  EXPECT_GT(result.capture.arc_deg, 120);
+  EXPECT_GE(result.capture.detected, 4);
+  EXPECT_TRUE(result.capture.problems.empty()) << result.capture.problems.front();
   EXPECT_GE(result.stages["landmarks"]["detected"].get<int>() +
                 result.stages["landmarks"]["recovered_from_neighbours"].get<int>() +
                 result.stages["landmarks"]["recovered_from_projection"].get<int>(),
