@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # A contact sheet of synthetic captures: per capture one row of four photos (the first view, one
 # third and two thirds along the arc, the last), turned upright by their EXIF orientation and
-# labelled with the subject's pose, anatomy and setting from truth/capture.json.
+# labelled with the subject's hand model, pose, anatomy and setting from truth/capture.json.
 #
 #   scripts/contact_sheet.sh OUT.jpg CAPTURE [CAPTURE ...]
 #
@@ -22,7 +22,7 @@ c = json.load(open(sys.argv[1]))
 r = c.get("realism", {})
 s = r.get("setting", {})
 sleeve = "sleeve" if s.get("sleeve_from_mm") is not None else "bare wrist"
-print(f'{c["subject"]}: {c["pose"]}, {c["hand"]} hand, tone {c["skin_tone"]}, size {c["subject_scale"]:.2f}, '
+print(f'{c["subject"]}: {c.get("model", "webxr")} hand model, {c["pose"]}, {c["hand"]} hand, tone {c["skin_tone"]}, size {c["subject_scale"]:.2f}, '
       f'anatomy {c.get("anatomy_source", "default")}; {r.get("realism", "studio")}: '
       f'{s.get("background", "wood")}, {s.get("lighting", "ceiling")}, {sleeve}, '
       f'{c["arc"]["focal_35mm"]:.0f} mm')
