@@ -1,5 +1,6 @@
 #include "handsplatter/report/measure_result.h"
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
@@ -17,7 +18,12 @@ std::optional<std::string> MeasureResult::nothing_measured() const {
     if (a.angle_deg) return std::nullopt;
   }
   if (!capture.problems.empty()) return capture.problems.front();
-  return angles.empty() ? std::string("no joint was measured") : angles.front().qc;
+  if (angles.empty()) return std::string("no joint was measured");
+  const bool one_reason = std::all_of(angles.begin(), angles.end(),
+                                      [&](const ResultAngle& a) { return a.qc == angles.front().qc; });
+  if (one_reason) return angles.front().qc;
+  return "every joint failed its checks (the reasons are in angles.csv; the first, " +
+         angles.front().finger + " " + angles.front().joint + ": " + angles.front().qc + ")";
 }
 
 std::string measure_result_text(const MeasureResult& result) {

@@ -68,6 +68,20 @@ TEST(MeasureResult, RoundTripsEveryField) {
   EXPECT_TRUE(json::parse(measure_result_text(MeasureResult{})).at("video").is_null());
 }
 
+TEST(MeasureResult, SaysWhyNothingWasMeasured) {
+  MeasureResult r = some_result();
+  EXPECT_FALSE(r.nothing_measured().has_value()) << "the index PIP has an angle";
+  r.angles[0].angle_deg.reset();
+  r.angles[0].qc = "interval too wide";
+  EXPECT_EQ(*r.nothing_measured(), "the 20 registered views were taken from 2 positions");
+  r.capture.problems.clear();
+  EXPECT_EQ(*r.nothing_measured(),
+            "every joint failed its checks (the reasons are in angles.csv; the first, index PIP: "
+            "interval too wide)");
+  r.angles[1].qc = r.angles[0].qc;
+  EXPECT_EQ(*r.nothing_measured(), "interval too wide");
+}
+
 TEST(MeasureResult, RefusesAnotherVersionOrAHandEditedFileNamingIt) {
   json j = some_result();
   EXPECT_NE(error_of("{not json").find("is not JSON"), std::string::npos);
