@@ -80,4 +80,28 @@ cmp -s <(cut -d, -f3- "$synth_dir/retakes/subject_01/truth/angles.csv") \
   || { echo "FAIL: synth-cohort: a retake has other true angles"; fail=1; }
 grep -q "^subject_01_retake2,.*,index,PIP," "$synth_dir/retakes/truth_angles.csv" \
   || { echo "FAIL: synth-cohort: retake rows"; fail=1; }
+# The retakes alone, later: the same photos as the cohort rendered with its first captures.
+check "synth-cohort: only the retakes" 0 "$bin" -q synth-cohort --n 1 --seed 5 --captures 2 \
+  --first-capture 2 --out "$synth_dir/only_retakes" --views 2 --size 48x36 --samples 1
+[[ ! -e $synth_dir/only_retakes/subject_01 ]] && \
+  cmp -s "$synth_dir/retakes/subject_01_retake2/images/view_001.png" "$synth_dir/only_retakes/subject_01_retake2/images/view_001.png" \
+  || { echo "FAIL: synth-cohort --first-capture 2: not the same retake alone"; fail=1; }
+check "synth-cohort: a first capture past the captures is a usage error" 2 "$bin" synth-cohort \
+  --out "$synth_dir/x" --captures 2 --first-capture 3
+grep -q ": --first-capture$" /tmp/hs_cli_err.$$ || { echo "FAIL: synth-cohort: the error names --first-capture"; cat /tmp/hs_cli_err.$$; fail=1; }
+# Two hand models: the same subject, pose and camera, another mesh; an unknown model is refused.
+check "synth: MakeHuman's hand" 0 "$bin" -q synth --model makehuman --pose fist --out "$synth_dir/mh" \
+  --views 2 --size 48x36 --samples 1
+grep -q '"model": "makehuman"' "$synth_dir/mh/truth/capture.json" \
+  || { echo "FAIL: synth --model makehuman: capture.json"; fail=1; }
+grep -q "^synthetic,left,index,PIP,100.0000$" "$synth_dir/mh/truth/angles.csv" \
+  || { echo "FAIL: synth --model makehuman: a fist's truth"; cat "$synth_dir/mh/truth/angles.csv"; fail=1; }
+check "synth: an unknown model is a usage error" 2 "$bin" synth --model mano --out "$synth_dir/x"
+grep -q "model must be webxr or makehuman" /tmp/hs_cli_err.$$ || { echo "FAIL: synth: model message"; fail=1; }
+check "synth-cohort: mixed models" 0 "$bin" -q synth-cohort --n 2 --seed 5 --model mixed --out "$synth_dir/mixed" \
+  --views 2 --size 48x36 --samples 1
+grep -q '"model": "webxr"' "$synth_dir/mixed/subject_01/truth/capture.json" && \
+  grep -q '"model": "makehuman"' "$synth_dir/mixed/subject_02/truth/capture.json" \
+  || { echo "FAIL: synth-cohort --model mixed: the models in turn"; fail=1; }
+check "synth-cohort: an unknown model is a usage error" 2 "$bin" synth-cohort --model mano --out "$synth_dir/x"
 rm -rf "$synth_dir"

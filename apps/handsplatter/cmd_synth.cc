@@ -144,6 +144,10 @@ void register_synth(CLI::App& app) {
   add_bound(*ccmd, "--anatomy", c->anatomy,
                    "default (the model's proportions), random (adults'), child (children's)")
       ->capture_default_str();
+  add_bound(*ccmd, "--first-capture", c->first_capture,
+                   "Render from this capture on (2: only the retakes, for a cohort rendered "
+                   "before with one capture a subject)")
+      ->capture_default_str();
   add_bound(*ccmd, "--model", c->model,
                    "The hand mesh: webxr, makehuman, or mixed (the two in turn); the subjects, "
                    "poses and cameras are the same for any model with the same --seed")

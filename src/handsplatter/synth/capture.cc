@@ -490,6 +490,9 @@ std::vector<AngleRow> write_capture(const CaptureOptions& o, const fs::path& dir
 void write_cohort(const CohortOptions& c, const CaptureOptions& base, const fs::path& dir) {
   if (c.n < 1 || c.n > 99) throw OptionError("the cohort's size must be 1..99 subjects", &c.n, "CohortOptions::n");
   if (c.captures < 1 || c.captures > 5) throw OptionError("the captures per subject must be 1..5", &c.captures, "CohortOptions::captures");
+  if (c.first_capture < 1 || c.first_capture > c.captures) {
+    throw OptionError("the first capture to render must be 1.." + std::to_string(c.captures), &c.first_capture, "CohortOptions::first_capture");
+  }
   if (c.mix != "clinical" && c.mix != "rest" && c.mix != "random") {
     throw OptionError("the pose mix must be clinical, rest or random, not '" + c.mix + "'", &c.mix, "CohortOptions::mix");
   }
@@ -532,7 +535,7 @@ void write_cohort(const CohortOptions& c, const CaptureOptions& base, const fs::
     log_info(std::string(name) + ": " + std::string(hand_mesh_name(o.model)) + " " +
              std::string(handedness_name(o.hand)) + " hand, tone " +
              std::to_string(o.skin_tone) + ", pose " + o.pose);
-    for (int k = 0; k < c.captures; ++k) {
+    for (int k = c.first_capture - 1; k < c.captures; ++k) {
       CaptureOptions take = o;
       if (k > 0) {
         take.subject = std::string(name) + "_retake" + std::to_string(k + 1);

@@ -102,6 +102,10 @@ struct CohortOptions {
   // pose, another capture seed) in DIR/subject_01_retake2 ..., whose rows in truth_angles.csv
   // carry that name, so repeatability is agreement between a subject and its retakes.
   int captures = 1;
+  // The first capture to render (1 = all of them): 2 renders only the retakes of a cohort whose
+  // first captures exist already, the same subjects and seeds; the cohort's tables list only
+  // what was rendered.
+  int first_capture = 1;
   // webxr or makehuman: every subject that hand model; mixed: the two in turn (subject_01 WebXR,
   // subject_02 MakeHuman, ...). The model draws nothing from the seeds, so a cohort rendered with
   // another model has the same subjects, poses and cameras.
