@@ -52,7 +52,7 @@ TEST(MeasureReport, ShowsTheIntervalsOnlyWhenTheMethodGivesThem) {
 
 TEST(MeasureReport, TheCapturesProblemsComeBeforeAnyAngle) {
   MeasureResult result = example_result();
-  result.capture = {.views = 22, .positions = 18, .arc_deg = 171.4, .detected = 20};
+  result.capture = {.views = 22, .positions = 18, .arc_deg = 171.4, .detected = 20, .problems = {}};
   std::string html = measure_report_html(result, {});
   EXPECT_EQ(html.find("capture-problems\">"), std::string::npos) << "nothing wrong, no box";
   EXPECT_NE(html.find("from 18 camera positions spanning 171 degrees"), std::string::npos);

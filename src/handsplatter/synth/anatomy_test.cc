@@ -212,7 +212,9 @@ TEST(Anatomy, EveryPoseFamilyBendsBothModelsWhereTheirJointsAre) {
         const int tip = finger_first_joint(static_cast<Finger>(f)) + 4;
         deepest = std::min(deepest, (J[tip] - J[0]).dot(rig.palmar_normal()));
       }
-      if (pose == "fist") EXPECT_GT(deepest, 0.0) << at;
+      if (pose == "fist") {
+        EXPECT_GT(deepest, 0.0) << at;
+      }
       double thumb_to_fingers = 1e9;  // the thumb tip to the nearest finger bone
       for (int f = 1; f < kFingerCount; ++f) {
         for (int j = 1; j < 4; ++j) {
@@ -223,11 +225,18 @@ TEST(Anatomy, EveryPoseFamilyBendsBothModelsWhereTheirJointsAre) {
         }
       }
       if (pose == "extended") extended_thumb = thumb_to_fingers;
-      if (pose == "opposition") EXPECT_LT(thumb_to_fingers, extended_thumb - 10) << at;
-      if (pose == "fist") EXPECT_LT(thumb_to_fingers, 15.0) << at;
+      if (pose == "opposition") {
+        EXPECT_LT(thumb_to_fingers, extended_thumb - 10) << at;
+      }
+      if (pose == "fist") {
+        EXPECT_LT(thumb_to_fingers, 15.0) << at;
+      }
       const int crossings = crossing_edges(posed.vertices, asset.faces);
-      if (model == HandMesh::kWebXR) webxr_crossings[pose] = crossings;
-      else EXPECT_LE(crossings, 2 * webxr_crossings[pose] + 80) << at;
+      if (model == HandMesh::kWebXR) {
+        webxr_crossings[pose] = crossings;
+      } else {
+        EXPECT_LE(crossings, 2 * webxr_crossings[pose] + 80) << at;
+      }
       std::printf("%s: edges x%.2f..x%.2f, fingertips %.1f mm over the palm's joints, thumb tip "
                   "%.1f mm from a finger, %d crossing edges\n", at.c_str(), least, most, deepest,
                   thumb_to_fingers, crossings);
