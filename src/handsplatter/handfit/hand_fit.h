@@ -23,7 +23,13 @@
 // the anatomical (and the paper's) definition by central differences: angle ± 1.96 SD. The
 // outline and cloud terms move the solution but add no certainty to it: their hundreds of
 // points share the segmentation's and the carving's errors, so counting them would shrink the
-// intervals far below the angles' real uncertainty.
+// intervals far below the angles' real uncertainty. So do the detections of recovered views
+// (LandmarkObservation::detected false): the landmark model's output on crops taken from the
+// other views' results, whose errors follow those views'. Never a confident wrong answer: a palm
+// fitted into a line is a failure (its normal, and every finger's hinge, undefined); an angle
+// that moves along a direction nothing constrains is "not determined", a zero or non-finite
+// interval a covariance failure, a joint bent more than 3 limit SDs past its range a failure,
+// each with its reason in AngleInterval::qc.
 //
 // Deterministic (one thread, no randomness). Pure function: safe to call from several threads.
 #pragma once
@@ -78,7 +84,8 @@ struct AngleInterval {
   AngleDefinition definition = AngleDefinition::kAnatomical;
   double angle_deg = 0;
   double low_deg = 0, high_deg = 0;  // 95%
-  // "ok", or why the angle cannot be trusted: an interval wider than `max_interval_deg`.
+  // "ok", or why the angle cannot be trusted: an interval wider than `max_interval_deg`, not
+  // determined by the views, a failed covariance, a joint bent past its range.
   std::string qc = "ok";
 };
 
