@@ -48,8 +48,7 @@ std::vector<MeasuredAngle> angle_rows(const HandEstimate& hand, AngleDefinition 
       }
     }
     row.views = views;
-    // The fit failing excludes every point for the same reason: say it once, not per point.
-    if (hand.fit && !hand.fit->fitted) problems = "hand fit failed: " + hand.fit->failure;
+    // A hand-level failure excludes every point for the same reason: say it once, not per point.
     if (!hand.failure.empty()) problems = hand.failure;
     const auto interval = hand.fit ? hand.fit->interval(joint, definition) : std::nullopt;
     if (interval) {

@@ -89,6 +89,15 @@ DetectedViews detected_views(const std::array<std::vector<LandmarkObservation>, 
   return out;
 }
 
+std::optional<std::string> too_few_detections(const DetectedViews& found, int views, int least) {
+  if (found.detected >= least) return std::nullopt;
+  const int recovered = found.observed - found.detected;
+  return "the palm detector found the hand in only " + std::to_string(found.detected) + " of the " +
+         std::to_string(views) + " views (" + std::to_string(least) + " needed" +
+         (recovered > 0 ? "; the " + std::to_string(recovered) + " views recovered from them repeat their errors" : "") +
+         "): photograph the hand again";
+}
+
 namespace {
 
 std::string format_px(double value) {
@@ -137,17 +146,10 @@ HandEstimate estimate_hand(Triangulation triangulation, Refinement refinement,
   HandEstimate estimate;
   estimate.triangulation = triangulation;
   estimate.refinement = refinement;
-  const DetectedViews found = detected_views(observations);
-  if (found.detected < options.qc.min_detected_views) {
-    const int recovered = found.observed - found.detected;
-    const std::string why =
-        "the palm detector found the hand in only " + std::to_string(found.detected) + " of the " +
-        std::to_string(views.size()) + " views (" + std::to_string(options.qc.min_detected_views) +
-        " needed" +
-        (recovered > 0 ? "; the " + std::to_string(recovered) + " views recovered from them repeat their errors" : "") +
-        "): photograph the hand again";
-    for (auto& p : estimate.points) p.qc = why;
-    estimate.failure = why;
+  if (const auto why = too_few_detections(detected_views(observations), static_cast<int>(views.size()),
+                                           options.qc.min_detected_views)) {
+    for (auto& p : estimate.points) p.qc = *why;
+    estimate.failure = *why;
     return estimate;
   }
   bool all_valid = true;
@@ -179,11 +181,12 @@ HandEstimate estimate_hand(Triangulation triangulation, Refinement refinement,
       if (estimate.points[l].triangulated.valid) start[l] = estimate.points[l].position;
     }
     estimate.fit = handfit::fit_hand(views, observations, masks, hand_points, start, hand, options.handfit);
+    if (!estimate.fit->fitted) estimate.failure = "hand fit failed: " + estimate.fit->failure;
     for (int l = 0; l < 21; ++l) {
       PointEstimate& p = estimate.points[l];
       if (!estimate.fit->fitted) {
         p.excluded = true;
-        p.qc = "hand fit failed: " + estimate.fit->failure;
+        p.qc = estimate.failure;
         continue;
       }
       p.position = estimate.fit->joints[l];

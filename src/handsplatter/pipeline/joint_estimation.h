@@ -73,6 +73,9 @@ struct DetectedViews {
   int observed = 0, detected = 0;
 };
 DetectedViews detected_views(const std::array<std::vector<LandmarkObservation>, 21>& observations);
+// Why a hand found by the palm detector in fewer than `least` of `views` registered views is
+// not measured, in words; nullopt when it was found in enough.
+std::optional<std::string> too_few_detections(const DetectedViews& found, int views, int least);
 
 struct JointEstimationOptions {
   PaperTriangulationOptions paper;
@@ -104,7 +107,9 @@ struct HandEstimate {
   Refinement refinement = Refinement::kNone;
   std::array<PointEstimate, 21> points;
   std::optional<handfit::HandFitResult> fit;  // kHandFit only
-  std::string failure;  // why no point of the hand is measured (its every point says it too)
+  // Why no point of the hand is measured (too few detections, the hand fit failed); its every
+  // point says it too.
+  std::string failure;
 };
 
 // Observations regrouped per landmark, the form the triangulators take.

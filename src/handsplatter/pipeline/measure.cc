@@ -598,18 +598,15 @@ ResultAngle result_angle(const MeasuredAngle& r) {
           .qc = r.qc};
 }
 
-// The capture's own checks (report/measure_result.h ResultCapture), each problem also a warning.
-ResultCapture capture_check(const RunState& s, const MeasureOptions& o) {
-  const CaptureSpread spread = capture_spread(s.joint.registered.views);
-  ResultCapture capture{.views = spread.views, .positions = spread.positions, .arc_deg = spread.arc_deg};
-  for (const ViewLandmarks& v : s.joint.landmarks) capture.detected += v.source == LandmarkSource::kDetected;
+// The capture's own checks (report/measure_result.h ResultCapture), each problem also a warning:
+// the cameras' spread, and the detections with the joint estimation's own test and words.
+ResultCapture capture_check(const RunState& s, const CaptureSpread& spread, const MeasureOptions& o) {
+  const DetectedViews found = detected_views(observations_by_landmark(view_observations(s.joint)));
+  ResultCapture capture{.views = spread.views, .positions = spread.positions,
+                        .arc_deg = spread.arc_deg, .detected = found.detected, .problems = {}};
   if (const auto problem = capture_problem(spread)) capture.problems.push_back(*problem);
-  if (capture.detected < o.joints.qc.min_detected_views) {
-    capture.problems.push_back(
-        "the palm detector found the hand in only " + std::to_string(capture.detected) + " of the " +
-        std::to_string(spread.views) + " views (at least " + std::to_string(o.joints.qc.min_detected_views) +
-        " are needed; views recovered from others repeat their errors): photograph the hand "
-        "again, whole, in focus and well lit in every photo");
+  if (const auto problem = too_few_detections(found, spread.views, o.joints.qc.min_detected_views)) {
+    capture.problems.push_back(*problem);
   }
   for (const std::string& p : capture.problems) log_warning("capture: " + p);
   return capture;
@@ -639,10 +636,11 @@ MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::fil
       if (t == o.triangulation && r == o.refinement) default_estimate = estimate;
     }
   }
-  result.capture = capture_check(s, o);
+  const CaptureSpread spread = capture_spread(s.joint.registered.views);
+  result.capture = capture_check(s, spread, o);
   // Cameras from too few places triangulate nothing a clinician may use, however well the
   // points happen to agree: every joint of every method says why.
-  if (const auto problem = capture_problem(capture_spread(s.joint.registered.views))) {
+  if (const auto problem = capture_problem(spread)) {
     for (auto* rows : {&all_rows, &default_rows}) {
       for (MeasuredAngle& row : *rows) {
         row.angle_deg.reset();
