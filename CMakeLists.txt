@@ -10,7 +10,13 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE Release CACHE STRING "" FORCE)
 endif()
 
-option(HS_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+# A portable instruction set by default: a binary built on a new login node must run on a
+# cluster's older compute nodes and on a clinic's laptop (x86-64-v2: SSE4.2 and POPCNT, every
+# x86-64 CPU since 2009 but the oldest Atoms). HS_NATIVE=ON builds for this machine's own CPU;
+# BENCHMARKS.md ("Portable or native") measures what that buys.
+option(HS_NATIVE "Optimise for this machine's CPU (-march=native) instead of HS_MARCH" OFF)
+set(HS_MARCH "x86-64-v2" CACHE STRING "The -march of a portable build (x86-64, x86-64-v2, x86-64-v3, ...)")
+option(HS_WERROR "Warnings from the project's own code fail the build (scripts/test.sh sets it)" OFF)
 option(HS_BUILD_TESTS "Build the unit tests" ON)
 option(HS_BUILD_BENCH "Build the benchmarks" ON)
 set(HS_ONLY_MODULES "" CACHE STRING "Build only these modules (e.g. core;io), without the CLI and benchmarks: for working on a few modules")
@@ -28,13 +34,26 @@ if(HS_CCACHE)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${HS_CCACHE})
 endif()
 
+# -Wno-unused-parameter: overrides and callbacks keep their parameters' names as documentation
+# where an implementation has no use for one.
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
   # GCC 12 reports std::string concatenation in its own headers as overlapping memcpy.
   add_compile_options(-Wno-restrict)
 endif()
+if(HS_WERROR)
+  add_compile_options(-Werror)
+endif()
 if(HS_NATIVE)
   add_compile_options(-march=native)
+  # What `--version` prints: the CPU the compiler resolved "native" to.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -march=native -Q --help=target
+    OUTPUT_VARIABLE hs_target_help ERROR_QUIET)
+  string(REGEX MATCH "-march=[ \t]+([^ \t\n]+)" hs_unused "${hs_target_help}")
+  set(HS_TARGET_ISA "native (${CMAKE_MATCH_1})")
+else()
+  add_compile_options(-march=${HS_MARCH})
+  set(HS_TARGET_ISA "${HS_MARCH}")
 endif()
 
 set(HS_DEFAULT_ASSET_DIR "${CMAKE_SOURCE_DIR}/assets" CACHE PATH "Where scripts/setup.sh puts the models and meshes")

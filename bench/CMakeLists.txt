@@ -7,7 +7,7 @@ function(hs_bench name)
 endfunction()
 
 hs_bench(hands SOURCES hands_bench.cc DEPS hs::hands hs::core)
-target_compile_definitions(bench_hands PRIVATE HS_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared")
+target_compile_definitions(bench_hands PRIVATE HS_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/data/testdata")
 hs_bench(camera SOURCES camera_bench.cc DEPS hs::core)
 hs_bench(splat SOURCES splat_bench.cc DEPS hs::splat)
 hs_bench(nn SOURCES nn_bench.cc DEPS hs::nn)

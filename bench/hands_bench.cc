@@ -10,7 +10,7 @@
 
 namespace {
 
-const std::string kImages = std::string(HS_SHARED_DIR) + "/testdata/mediapipe/";
+const std::string kImages = std::string(HS_TEST_DATA_DIR) + "/mediapipe/";
 
 // Args: complexity (0 lite, 1 full), threads.
 void BM_HandLandmarkerPhoto(benchmark::State& state) {

@@ -25,7 +25,7 @@ function(hs_test name)
   target_link_libraries(${target} PRIVATE ${ARG_DEPS} GTest::gtest GTest::gtest_main)
   target_compile_definitions(${target} PRIVATE
     HS_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
-    HS_TEST_SHARED_DIR="${CMAKE_SOURCE_DIR}/../shared"
+    HS_TEST_DATA_DIR="${CMAKE_SOURCE_DIR}/data/testdata"
     HS_TEST_BINARY_DIR="${CMAKE_BINARY_DIR}")
   add_test(NAME ${module}/${name} COMMAND ${target})
   if(NOT ARG_TIMEOUT)

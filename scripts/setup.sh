@@ -6,7 +6,7 @@
 #   4. a Release build in build/.
 # Idempotent: each step is skipped when its result is already in place.
 # Environment: HANDSPLATTER_ASSETS (asset folder, default ./assets), HS_BUILD_DIR (default ./build),
-#              HS_SKIP_BUILD=1 to stop after the assets.
+#              HS_SKIP_BUILD=1 to stop after the assets, HS_WERROR=ON|OFF (warnings as errors).
 set -euo pipefail
 repo="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 assets="${HANDSPLATTER_ASSETS:-$repo/assets}"
@@ -21,7 +21,7 @@ packages=(
   libeigen3-dev libopencv-dev libembree-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
   libboost-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libnanoflann-dev
   libexiv2-dev libsqlite3-dev libssl-dev
-  colmap ffmpeg snakemake imagemagick chromium clang libclang-rt-14-dev nodejs npm
+  colmap ffmpeg snakemake imagemagick chromium clang libclang-rt-14-dev qemu-user nodejs npm
 )
 
 install_packages() {
@@ -137,7 +137,10 @@ build() {
   say "building in $build_dir"
   local gen=(); command -v ninja >/dev/null && gen=(-G Ninja)
   [[ -f $build_dir/CMakeCache.txt ]] && gen=()
-  cmake -S "$repo" -B "$build_dir" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release >/dev/null
+  # HS_WERROR set (scripts/test.sh sets it): a warning in the project's code fails the build;
+  # unset, the build keeps what it was configured with.
+  local werror=(); [[ -n ${HS_WERROR:-} ]] && werror=(-DHS_WERROR="$HS_WERROR")
+  cmake -S "$repo" -B "$build_dir" "${gen[@]}" -DCMAKE_BUILD_TYPE=Release "${werror[@]}" >/dev/null
   cmake --build "$build_dir" --parallel "$(nproc)"
 }
 

@@ -1,8 +1,9 @@
 # `handsplatter landmarks` (sourced by cli_test.sh: uses check, $bin, $fail).
-shared_images="$(dirname "$0")/../../../shared/testdata/mediapipe"
+# A Pixabay photo a packager may strip (data/testdata/mediapipe/SOURCES.md): skipped, not failed.
+photo="$(dirname "$0")/../../data/testdata/mediapipe/thumb_up_640x521.jpg"
 own_images="$(dirname "$0")/../../src/handsplatter/hands/testdata"
-check "landmarks: two photos" 0 "$bin" landmarks --model lite \
-  "$shared_images/thumb_up_640x521.jpg" "$own_images/no_hand_320x240.jpg"
+if [[ -f $photo ]]; then
+check "landmarks: two photos" 0 "$bin" landmarks --model lite "$photo" "$own_images/no_hand_320x240.jpg"
 [[ $(wc -l </tmp/hs_cli_out.$$) == 2 ]] || { echo "FAIL: landmarks: not one line per image"; fail=1; }
 python3 - /tmp/hs_cli_out.$$ <<'PY' || { echo "FAIL: landmarks: output schema"; fail=1; }
 import json, sys
@@ -17,6 +18,9 @@ assert len(hand["landmarks"]) == 21 and all(len(p) == 3 for p in hand["landmarks
 assert len(hand["world_landmarks"]) == 21
 assert second["hands"] == [], second
 PY
+else
+  echo "SKIP: landmarks: two photos ($photo absent)"
+fi
 check "landmarks: unreadable image fails at the end" 1 "$bin" landmarks --model lite \
   /nonexistent.jpg "$own_images/no_hand_320x240.jpg"
 grep -q '"error"' /tmp/hs_cli_out.$$ && grep -q 'no_hand_320x240.jpg","width":320' /tmp/hs_cli_out.$$ \

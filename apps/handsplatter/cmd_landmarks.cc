@@ -1,6 +1,6 @@
 // `handsplatter landmarks`: MediaPipe Hands on each image, one JSON line per image on stdout in
-// the schema of ../shared/tools/mediapipe-oracle (hands/hands_json.h), so the port's output and
-// the official solution's compare line by line. An image that cannot be read gets an error line
+// the schema of the official solution's reference landmarks (hands/hands_json.h), so the port's
+// output and the official solution's compare line by line. An image that cannot be read gets an error line
 // ({"image", "error"}) and a message on stderr; the others are still processed, and the command
 // fails at the end. --dump writes each image's intermediates (the palm model's input, the hand
 // crops, palms and rects) for investigating a disagreement with the official solution.
@@ -77,7 +77,7 @@ void run_landmarks(const LandmarksArgs& args) {
     std::vector<hands::Hand> found = landmarker.detect(rgb, args.dump.empty() ? nullptr : &trace);
     if (!args.dump.empty()) {
       // Numbered, so images of the same name from different folders do not collide.
-      char prefix[16];
+      char prefix[32];  // room for any size_t: GCC checks the widest
       std::snprintf(prefix, sizeof prefix, "%03zu_", i);
       write_dump(args.dump / (prefix + std::filesystem::path(image).stem().string()), trace);
     }

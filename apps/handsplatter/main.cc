@@ -31,7 +31,8 @@ int main(int argc, char** argv) {
       "HandSplatter measures finger joint angles (digital goniometry) from 15-30 photos of a "
       "hand taken along a 180 degree arc.",
       "handsplatter"};
-  app.set_version_flag("--version", std::string("handsplatter ") + HS_VERSION);
+  app.set_version_flag("--version", std::string("handsplatter ") + HS_VERSION +
+                                        " (built for " HS_TARGET_ISA ")");
   bool verbose = false;
   bool quiet = false;
   app.add_flag("-v,--verbose", verbose, "Print more detail about each stage");

@@ -66,7 +66,7 @@ constexpr double kThumbProximalRatio = 0.196, kThumbDistalRatio = 0.158;
 
 // Soft ranges of motion (degrees): normal active motion after Eaton (MCP 0/90 with up to 45 of
 // hyperextension, PIP 0/100, DIP 0/80, thumb MCP 0/55, thumb IP 0/80 with 15 of hyperextension;
-// ../shared/notes/goniometry.md), widened by the passive motion beyond it, so that the bounds
+// C. Eaton, "Joint motion: normal values", Electronic Textbook of Hand Surgery), widened by the passive motion beyond it, so that the bounds
 // only stop what a hand cannot do and never pull a measurable angle. Finger abduction: the
 // widest spread between neighbouring fingers is about 17-32 degrees (Chatzioglou et al. 2024).
 struct Range {

@@ -1,7 +1,7 @@
-// The port against the official solution: the committed golden landmarks of
-// ../shared/tools/mediapipe-oracle (@mediapipe/hands 0.4.1675469240, max 2 hands, static images)
-// for the shared test photos and this module's own variants of them (testdata/: rotated,
-// mirrored, two hands, no hand; see testdata/SOURCES.md).
+// The port against the official solution: the committed golden landmarks of the official
+// @mediapipe/hands 0.4.1675469240 JavaScript solution (max 2 hands, static images) for
+// MediaPipe's test photos (data/testdata/mediapipe/) and this module's own variants of them
+// (testdata/: rotated, mirrored, two hands, no hand; see testdata/SOURCES.md).
 #include "handsplatter/hands/hand_landmarker.h"
 
 #include <gtest/gtest.h>
@@ -16,12 +16,13 @@
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/image.h"
 #include "handsplatter/core/parallel.h"
+#include "handsplatter/core/testing/test_data.h"
 #include "handsplatter/hands/hands_json.h"
 
 namespace hs::hands {
 namespace {
 
-const std::string kSharedDir = std::string(HS_TEST_SHARED_DIR) + "/testdata/mediapipe/";
+const std::string kPhotoDir = testdata::mediapipe("");
 const std::string kOwnDir = std::string(HS_TEST_SOURCE_DIR) + "/src/handsplatter/hands/testdata/";
 
 // The acceptance bounds in normalised image units: the mean over every landmark of a
@@ -91,13 +92,14 @@ struct Case {
 
 std::string case_name(const testing::TestParamInfo<Case>& info) {
   return std::string(info.param.complexity == ModelComplexity::kFull ? "full" : "lite") +
-         (info.param.dir == kSharedDir ? "_shared" : "_own");
+         (info.param.dir == kPhotoDir ? "_photos" : "_own");
 }
 
 class GoldenTest : public testing::TestWithParam<Case> {};
 
 TEST_P(GoldenTest, SameHandsHandednessAndLandmarks) {
   const Case& c = GetParam();
+  HS_SKIP_IF_ABSENT(c.dir + c.golden);
   const std::vector<ImageLandmarks> golden = read_landmarks_jsonl(c.dir + c.golden);
   ASSERT_FALSE(golden.empty());
   HandLandmarkerOptions options;
@@ -111,6 +113,7 @@ TEST_P(GoldenTest, SameHandsHandednessAndLandmarks) {
   int ill_conditioned = 0;
   for (const ImageLandmarks& expected : golden) {
     SCOPED_TRACE(expected.image);
+    HS_SKIP_IF_ABSENT(c.dir + expected.image);
     const cv::Mat image = read_image_rgb(c.dir + expected.image);
     ASSERT_EQ(image.cols, expected.width);
     ASSERT_EQ(image.rows, expected.height);
@@ -160,8 +163,8 @@ TEST_P(GoldenTest, SameHandsHandednessAndLandmarks) {
 
 INSTANTIATE_TEST_SUITE_P(
     Oracle, GoldenTest,
-    testing::Values(Case{ModelComplexity::kFull, kSharedDir, "oracle_full.jsonl"},
-                    Case{ModelComplexity::kLite, kSharedDir, "oracle_lite.jsonl"},
+    testing::Values(Case{ModelComplexity::kFull, kPhotoDir, "oracle_full.jsonl"},
+                    Case{ModelComplexity::kLite, kPhotoDir, "oracle_lite.jsonl"},
                     Case{ModelComplexity::kFull, kOwnDir, "oracle_full.jsonl"},
                     Case{ModelComplexity::kLite, kOwnDir, "oracle_lite.jsonl"}),
     case_name);

@@ -1,7 +1,9 @@
-// Landmarks as JSON lines, in the schema of ../shared/tools/mediapipe-oracle (one object per
-// image: image, width, height, hands[] with handedness {index, score, label}, landmarks 21 x
-// [x, y, z] normalised, world_landmarks 21 x [x, y, z] metres). `handsplatter landmarks` writes
-// it; the tests read the oracle's golden files with it.
+// Landmarks as JSON lines, one object per image: image, width, height, hands[] with handedness
+// {index, score, label}, landmarks 21 x [x, y, z] normalised, world_landmarks 21 x [x, y, z]
+// metres: the fields of the official @mediapipe/hands solution's results (multiHandedness,
+// multiHandLandmarks, multiHandWorldLandmarks), the form of the reference landmarks in
+// data/testdata/mediapipe/ (SOURCES.md). `handsplatter landmarks` writes it; the tests read the
+// golden files with it.
 //
 // An image that could not be processed is written as {"image", "error"} so that every input
 // keeps its line. Reading checks every field's type, count and finiteness: a malformed line is an

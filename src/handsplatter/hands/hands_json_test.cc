@@ -5,11 +5,10 @@
 #include <sstream>
 
 #include "handsplatter/core/error.h"
+#include "handsplatter/core/testing/test_data.h"
 
 namespace hs::hands {
 namespace {
-
-const std::string kOracleDir = std::string(HS_TEST_SHARED_DIR) + "/testdata/mediapipe/";
 
 ImageLandmarks sample() {
   ImageLandmarks image{"dir/photo 1.jpg", 640, 480, {}};
@@ -56,7 +55,8 @@ TEST(HandsJson, RoundTripIsExact) {
 
 TEST(HandsJson, ReadsTheOracleGoldenFiles) {
   for (const char* file : {"oracle_full.jsonl", "oracle_lite.jsonl"}) {
-    const auto lines = read_landmarks_jsonl(kOracleDir + file);
+    HS_SKIP_IF_ABSENT(testdata::mediapipe(file));
+    const auto lines = read_landmarks_jsonl(testdata::mediapipe(file));
     ASSERT_EQ(lines.size(), 3u) << file;
     EXPECT_EQ(lines[0].image, "thumbs_up_1920x1280.png");
     EXPECT_EQ(lines[0].width, 1920);

@@ -13,13 +13,12 @@
 
 #include "handsplatter/core/assets.h"
 #include "handsplatter/core/image.h"
+#include "handsplatter/core/testing/test_data.h"
 #include "handsplatter/nn/interpreter.h"
 #include "handsplatter/nn/testing/reference_interpreter.h"
 
 namespace hs::nn {
 namespace {
-
-const std::string kShared = HS_TEST_SHARED_DIR "/testdata/mediapipe/";
 
 std::vector<int> shape_of(std::span<const int> shape) { return {shape.begin(), shape.end()}; }
 
@@ -51,7 +50,7 @@ TEST(Models, PrepareWithTheDocumentedInputsAndOutputs) {
 
 // The official landmarks of hand_640x427.jpg (full model), in pixels.
 std::vector<cv::Point2d> oracle_landmarks(const std::string& image) {
-  std::ifstream in(kShared + "oracle_full.jsonl");
+  std::ifstream in(testdata::mediapipe("oracle_full.jsonl"));
   std::string line;
   while (std::getline(in, line)) {
     const auto json = nlohmann::json::parse(line);
@@ -90,7 +89,8 @@ void fill_crop(const cv::Mat& rgb, const Crop& crop, TensorView input) {
 }
 
 TEST(Models, LandmarkModelsFindTheHandInARealCrop) {
-  const cv::Mat rgb = read_image_rgb(kShared + "hand_640x427.jpg");
+  HS_SKIP_IF_ABSENT(testdata::mediapipe("hand_640x427.jpg"));
+  const cv::Mat rgb = read_image_rgb(testdata::mediapipe("hand_640x427.jpg"));
   const std::vector<cv::Point2d> truth = oracle_landmarks("hand_640x427.jpg");
   ASSERT_EQ(truth.size(), 21u);
   cv::Rect2d box = cv::boundingRect(std::vector<cv::Point2f>(truth.begin(), truth.end()));
@@ -118,7 +118,8 @@ TEST(Models, LandmarkModelsFindTheHandInARealCrop) {
 }
 
 TEST(Models, PalmDetectorsScoreTheHandAndNotAGreyImage) {
-  const cv::Mat rgb = read_image_rgb(kShared + "thumb_up_640x521.jpg");
+  HS_SKIP_IF_ABSENT(testdata::mediapipe("thumb_up_640x521.jpg"));
+  const cv::Mat rgb = read_image_rgb(testdata::mediapipe("thumb_up_640x521.jpg"));
   for (const char* name : {"palm_detection_full.tflite", "palm_detection_lite.tflite"}) {
     SCOPED_TRACE(name);
     Interpreter interpreter(Model::load(asset_path(name)), 2);
@@ -157,7 +158,8 @@ TEST(Models, EveryLayerMatchesTheReferenceExecutor) {
   // 1152 taps, ~7e-5); compounded through the stack it was measured at 2e-5 or less per tensor
   // (printed below), so 1e-3 leaves a factor 50 while a wrong tap, padding or layout gives
   // errors of order 1.
-  const cv::Mat rgb = read_image_rgb(kShared + "hand_640x427.jpg");
+  HS_SKIP_IF_ABSENT(testdata::mediapipe("hand_640x427.jpg"));
+  const cv::Mat rgb = read_image_rgb(testdata::mediapipe("hand_640x427.jpg"));
   for (const char* name : {"hand_landmark_full.tflite", "hand_landmark_lite.tflite", "palm_detection_full.tflite",
                            "palm_detection_lite.tflite"}) {
     SCOPED_TRACE(name);
@@ -196,7 +198,8 @@ TEST(Models, EveryLayerMatchesTheReferenceExecutor) {
 }
 
 TEST(Interpreter, RepeatedInvokeAndThreadCountsGiveTheSameOutputs) {
-  const cv::Mat rgb = read_image_rgb(kShared + "hand_640x427.jpg");
+  HS_SKIP_IF_ABSENT(testdata::mediapipe("hand_640x427.jpg"));
+  const cv::Mat rgb = read_image_rgb(testdata::mediapipe("hand_640x427.jpg"));
   for (const char* name : {"palm_detection_lite.tflite", "hand_landmark_full.tflite"}) {
     SCOPED_TRACE(name);
     const Model model = Model::load(asset_path(name));

@@ -195,7 +195,9 @@ TEST(Half, EveryBitPatternMatchesTheFormula) {
     const float got = half_to_float(static_cast<std::uint16_t>(bits));
     if (exponent == 31) {
       EXPECT_EQ(std::isnan(got), mantissa != 0) << bits;
-      if (mantissa == 0) EXPECT_EQ(got, sign ? -INFINITY : INFINITY) << bits;
+      if (mantissa == 0) {
+        EXPECT_EQ(got, sign ? -INFINITY : INFINITY) << bits;
+      }
       continue;
     }
     const double magnitude = exponent == 0 ? std::ldexp(mantissa / 1024.0, -14) : std::ldexp(1.0 + mantissa / 1024.0, exponent - 15);

@@ -93,7 +93,9 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
   ASSERT_EQ(result.angles.size(), 14u);
   for (const ResultAngle& a : result.angles) {
     EXPECT_TRUE(a.ci95_low && a.ci95_high) << a.finger << " " << a.joint;
-    if (!a.angle_deg) EXPECT_NE(a.qc.find("95% interval of"), std::string::npos) << a.qc;
+    if (!a.angle_deg) {
+      EXPECT_NE(a.qc.find("95% interval of"), std::string::npos) << a.qc;
+    }
   }
   const auto agreement = testing::agreement_with_truth(capture() / "truth" / "angles.csv", out / "angles.csv");
   EXPECT_GE(agreement.joints, 6u);

@@ -46,17 +46,6 @@ HandFrame hand_frame(const std::vector<Eigen::Vector3f>& points) {
 }
 
 namespace {
-struct CloudAdaptor {
-  std::vector<Eigen::Vector3d> points;
-  std::size_t kdtree_get_point_count() const { return points.size(); }
-  double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][dim]; }
-  template <class Box>
-  bool kdtree_get_bbox(Box&) const { return false; }
-};
-
-using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
-                                                 CloudAdaptor, 3, std::size_t>;
-
 // Counts instead of collecting: density queries need no indices.
 struct CountWithin {
   double radius_squared;
@@ -72,7 +61,18 @@ struct CountWithin {
 };
 }  // namespace
 
+// The point cloud and its k-d tree are members' types of Index itself: Index has external
+// linkage, so a type of an anonymous namespace may not be one of its fields.
 struct DensityField::Index {
+  struct CloudAdaptor {
+    std::vector<Eigen::Vector3d> points;
+    std::size_t kdtree_get_point_count() const { return points.size(); }
+    double kdtree_get_pt(std::size_t i, std::size_t dim) const { return points[i][dim]; }
+    template <class Box>
+    bool kdtree_get_bbox(Box&) const { return false; }
+  };
+  using Tree = nanoflann::KDTreeSingleIndexAdaptor<nanoflann::L2_Simple_Adaptor<double, CloudAdaptor>,
+                                                   CloudAdaptor, 3, std::size_t>;
   CloudAdaptor cloud;
   Tree tree;
   explicit Index(CloudAdaptor c)
@@ -83,7 +83,7 @@ struct DensityField::Index {
 
 DensityField::DensityField(const std::vector<Eigen::Vector3f>& points, const HandFrame& frame)
     : frame_(frame) {
-  CloudAdaptor cloud;
+  Index::CloudAdaptor cloud;
   cloud.points.reserve(points.size());
   for (const auto& p : points) cloud.points.push_back(frame.to_normalised(p.cast<double>()));
   index_ = std::make_unique<Index>(std::move(cloud));

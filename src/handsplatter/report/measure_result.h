@@ -23,25 +23,25 @@ inline constexpr int kMeasureResultFormat = 2;
 
 // One joint's row of angles.csv (the default method).
 struct ResultAngle {
-  std::string finger, joint;            // goniometry's names
-  std::optional<double> angle_deg;      // empty when quality control excluded it
-  std::optional<double> ci95_low, ci95_high;  // the hand fit's 95% interval, when it gives one
-  std::string method;
+  std::string finger{}, joint{};            // goniometry's names
+  std::optional<double> angle_deg{};      // empty when quality control excluded it
+  std::optional<double> ci95_low{}, ci95_high{};  // the hand fit's 95% interval, when it gives one
+  std::string method{};
   int views = 0;                        // fewest views behind any point the angle uses
-  std::string qc;                       // "ok" or why excluded
+  std::string qc{};                       // "ok" or why excluded
 };
 HS_DESCRIBE(ResultAngle, finger, joint, angle_deg, ci95_low, ci95_high, method, views, qc)
 
 // One of the 21 hand points of one method.
 struct ResultPoint {
   bool excluded = true;
-  std::string qc;
-  std::vector<int> views_used;  // the views (indices into MeasureResult::views) behind the point
-  std::optional<double> reprojection_px;  // empty when not triangulated
+  std::string qc{};
+  std::vector<int> views_used{};  // the views (indices into MeasureResult::views) behind the point
+  std::optional<double> reprojection_px{};  // empty when not triangulated
   double mask_agreement = 0;
   int hill_climb_steps = 0;
-  std::optional<std::array<double, 3>> position;      // after refinement; empty when not triangulated
-  std::optional<std::array<double, 3>> triangulated;  // before it
+  std::optional<std::array<double, 3>> position{};      // after refinement; empty when not triangulated
+  std::optional<std::array<double, 3>> triangulated{};  // before it
 };
 HS_DESCRIBE(ResultPoint, excluded, qc, views_used, reprojection_px, mask_agreement, hill_climb_steps,
             position, triangulated)
@@ -68,7 +68,7 @@ struct ResultCapture {
   int positions = 0;      // distinct camera positions among them
   double arc_deg = 0;     // the widest angle between two of them, seen from the hand
   int detected = 0;       // views in which the palm detector found the hand
-  std::vector<std::string> problems;
+  std::vector<std::string> problems{};
 };
 HS_DESCRIBE(ResultCapture, views, positions, arc_deg, detected, problems)
 

@@ -49,7 +49,7 @@ struct TrainOptions {
   double opacity_reset_share = 0.1;
   // Half 3DGS's 2e-4: at 2e-4 the synthetic capture hardly densified (20k -> 21k splats).
   DensifyOptions densify{.grad_threshold = 1e-4f};
-  InitOptions init;
+  InitOptions init{};
 
   // hs::UsageError naming the option for an out-of-range value.
   void validate() const;

@@ -193,7 +193,9 @@ TEST_F(VideoFile, TakesSharpFramesWithTheHandAndNamesThemByIndex) {
   ASSERT_GE(t.frames.size(), 6u);
   for (std::size_t k = 0; k < t.frames.size(); ++k) {
     const TakenFrame& f = t.frames[k];
-    if (k > 0) EXPECT_GT(f.index, t.frames[k - 1].index);
+    if (k > 0) {
+      EXPECT_GT(f.index, t.frames[k - 1].index);
+    }
     char name[32];
     std::snprintf(name, sizeof name, "frame_%05d.png", f.index);
     EXPECT_EQ(f.name, name);

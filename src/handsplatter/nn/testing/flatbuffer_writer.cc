@@ -95,7 +95,8 @@ std::vector<std::uint8_t> serialise(const Ref& root, const std::string& identifi
   assert(identifier.size() == 4);
   Writer writer;
   writer.append32(0);
-  writer.out.insert(writer.out.end(), identifier.begin(), identifier.end());
+  // Byte by byte: GCC 12 misreads a 4-byte vector::insert here as out of bounds (-Warray-bounds).
+  for (const char c : identifier) writer.out.push_back(static_cast<std::uint8_t>(c));
   writer.link(0, root);
   return std::move(writer.out);
 }
