@@ -3,6 +3,8 @@
 # Set your partition and account below (or on the command line: -- --default-resources
 # slurm_partition=... slurm_account=...). Resources per hand come from the measure rule
 # (mem_mb, runtime in minutes); threads per hand from set-threads.
+# Build handsplatter with the default portable target (not -DHS_NATIVE=ON): the login node that
+# builds it may have instructions the compute nodes lack, and the jobs would die of SIGILL.
 slurm: true
 jobs: 50
 # Under a cluster, cores is the most one job may ask for (and what a dry run shows).
