@@ -34,6 +34,7 @@ struct AgreementArgs {
   std::string by = "finger,joint";
   std::string ci = "exact";
   std::string repeated = "ba2007";
+  std::string include = "ok";
   double agreement = 0.95;
   double confidence = 0.95;
   std::filesystem::path csv;
@@ -119,7 +120,8 @@ void run(const AgreementArgs& args) {
 
   const stats::AngleTable reference = stats::read_angle_table(args.reference);
   const stats::AngleTable measured = stats::read_angle_table(args.measured);
-  stats::Matching matching = stats::match_tables(reference, measured);
+  stats::Matching matching = stats::match_tables(
+      reference, measured, stats::parse_included_verdicts(args.include, "--include"));
   if (matching.pairs.empty()) {
     throw Error("no row of the measured table matches a row of the reference table",
                 args.measured.string());
@@ -164,6 +166,11 @@ void register_agreement(CLI::App& app) {
                   "(Zou 2013, every hand weighted alike; SimplyAgree's agree_nest). They differ "
                   "when hands have different numbers of joints, e.g. after QC exclusions")
       ->check(CLI::IsMember({"ba2007", "zou2013"}))
+      ->capture_default_str();
+  add_bound(*cmd, "--include", args->include,
+                  "Verdicts of the measured table's qc column to compare: ok, or ok,wide (wide "
+                  "readings have intervals too broad for a clinical decision); the others are "
+                  "counted and listed as left out")
       ->capture_default_str();
   add_bound(*cmd, "--agreement", args->agreement, "Share of differences inside the limits")
       ->capture_default_str();

@@ -30,8 +30,8 @@ struct DemoArgs {
   MeasureArgs measure;
 };
 
-// The default method's angles beside the truth, each with its interval and whether the true
-// angle lies inside it; a joint left out shows its interval and the truth it would have missed.
+// The default method's angles beside the truth, each with its verdict and interval and whether
+// the true angle lies inside it; a failed joint shows why, and the truth it would have missed.
 void print_comparison(const std::filesystem::path& truth_csv, const MeasureResult& result) {
   const stats::AngleTable truth = stats::read_angle_table(truth_csv);
   auto true_angle = [&](const ResultAngle& a) -> std::optional<double> {
@@ -40,34 +40,41 @@ void print_comparison(const std::filesystem::path& truth_csv, const MeasureResul
     }
     return std::nullopt;
   };
-  std::printf("\n%-8s %-5s %9s %16s %7s %7s  %s\n", "finger", "joint", "measured", "95% interval",
-              "true", "error", "true angle inside the interval");
-  int measured = 0, inside = 0;
+  std::printf("\n%-8s %-5s %-6s %9s %16s %7s %7s  %s\n", "finger", "joint", "qc", "measured",
+              "95% interval", "true", "error", "true angle inside the interval");
+  int measured = 0, ok = 0, with_interval = 0, inside = 0, ok_inside = 0;
   double sum_abs = 0, sum = 0;
   for (const ResultAngle& a : result.angles) {
     const auto reference = true_angle(a);
     if (!reference) continue;
     char angle[16] = "-", interval[40] = "-", error[16] = "-";
-    const bool has_interval = a.ci95_low && a.ci95_high;
+    const bool has_interval = a.angle_deg && a.ci95_low && a.ci95_high;
     const bool covered = has_interval && *a.ci95_low <= *reference && *reference <= *a.ci95_high;
     if (has_interval) std::snprintf(interval, sizeof interval, "%.1f to %.1f", *a.ci95_low, *a.ci95_high);
     if (a.angle_deg) {
       std::snprintf(angle, sizeof angle, "%.1f", *a.angle_deg);
       std::snprintf(error, sizeof error, "%+.1f", *a.angle_deg - *reference);
       ++measured;
-      inside += covered;
       sum_abs += std::abs(*a.angle_deg - *reference);
       sum += *a.angle_deg - *reference;
+      if (a.qc == "ok") {
+        ++ok;
+        ok_inside += covered;
+      }
     }
+    with_interval += has_interval;
+    inside += covered;
     const char* verdict = !has_interval ? "" : covered ? "yes" : "no";
-    const std::string why = a.angle_deg ? "" : " (left out: " + a.qc + ")";
-    std::printf("%-8s %-5s %9s %16s %7.1f %7s  %s%s\n", a.finger.c_str(), a.joint.c_str(), angle,
-                interval, *reference, error, verdict, why.c_str());
+    const std::string why = a.angle_deg ? "" : " (failed: " + a.why + ")";
+    std::printf("%-8s %-5s %-6s %9s %16s %7.1f %7s  %s%s\n", a.finger.c_str(), a.joint.c_str(),
+                a.qc.c_str(), angle, interval, *reference, error, verdict, why.c_str());
   }
   if (measured > 0) {
-    std::printf("\n%d of %zu joints measured: mean absolute error %.1f deg, bias %+.1f deg; the true "
-                "angle inside the interval for %d of them\n",
-                measured, result.angles.size(), sum_abs / measured, sum / measured, inside);
+    std::printf("\n%d of %zu joints have a value (%d ok, %d wide): mean absolute error %.1f deg, "
+                "bias %+.1f deg; the true angle inside the 95%% interval for %d of %d (%d of the %d "
+                "ok)\n",
+                measured, result.angles.size(), ok, measured - ok, sum_abs / measured,
+                sum / measured, inside, with_interval, ok_inside, ok);
   }
 }
 

@@ -33,6 +33,7 @@ struct StudyArgs {
   fs::path reference;
   int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
   std::string estimator = "ba2007";
+  std::string include = "ok";
   std::string measure;
   int threads_per_hand = 0;
   fs::path profile;
@@ -72,6 +73,8 @@ void run_study(const StudyArgs& args) {
     config.measure_args.push_back("--splats");  // the sweep refines toward the hand cloud
   }
   config.estimator = args.estimator;
+  stats::parse_included_verdicts(args.include, "--include");  // a bad list fails now, not in an hour
+  config.include = args.include;
   for (const std::string& w : split_words(args.measure)) config.measure_args.push_back(w);
   config.threads_per_hand = args.threads_per_hand;
   config.handsplatter = fs::canonical("/proc/self/exe").string();
@@ -168,6 +171,9 @@ void register_study(CLI::App& app) {
   add_bound(*cmd, "--repeated", args->estimator,
                   "Repeated-measures limits: ba2007 or zou2013 (see `agreement --help`)")
       ->check(CLI::IsMember({"ba2007", "zou2013"}))
+      ->capture_default_str();
+  add_bound(*cmd, "--include", args->include,
+                  "Verdicts compared with the reference: ok, or ok,wide (see `agreement --help`)")
       ->capture_default_str();
   add_bound(*cmd, "--measure", args->measure,
                   "Options for every hand's measure, in one quoted string (e.g. \"--handfit\")");

@@ -142,8 +142,12 @@ void add_measure_options(CLI::App& cmd, MeasureArgs& a) {
   cmd.add_flag("--handfit-cloud", o.joints.handfit.use_cloud,
                "Hand fit: also fit the carved splat cloud's surface")
       ->group(joints);
+  add_bound(cmd, "--handfit-shared-error", o.joints.handfit.shared_error,
+                 "Hand fit: carry the landmark error every view shares in the intervals (true); "
+                 "false gives the views' scatter alone, the intervals before it, for comparison")
+      ->group(joints)->capture_default_str();
   add_bound(cmd, "--handfit-max-interval", o.joints.handfit.max_interval_deg,
-                 "Hand fit QC: widest 95% interval (high - low, degrees) a measured joint may have")
+                 "Hand fit: widest 95% interval (high - low, degrees) of an ok reading; a wider one is reported as wide")
       ->group(joints)->capture_default_str();
   add_bound(cmd, "--qc-max-reprojection", o.joints.qc.max_reprojection_px,
                  "QC: largest mean reprojection error of a joint, px")
@@ -191,15 +195,16 @@ MeasureOptions resolve_measure_options(MeasureArgs& a) {
 void print_angle_table(const MeasureResult& result) {
   std::printf("%s, %s hand, method %s (degrees; flexion +, hyperextension -)\n",
               result.subject.c_str(), result.hand.c_str(), result.default_method.c_str());
-  std::printf("%-8s %-5s %8s %16s %6s  %s\n", "finger", "joint", "angle", "95% interval", "views", "qc");
+  std::printf("%-8s %-5s %8s %16s %6s  %-6s  %s\n", "finger", "joint", "angle", "95% interval",
+              "views", "qc", "why (wide: a reading, not precise enough for a clinical decision)");
   for (const ResultAngle& row : result.angles) {
     char angle[32] = "-", interval[48] = "-";
     if (row.angle_deg) std::snprintf(angle, sizeof angle, "%.1f", *row.angle_deg);
     if (row.ci95_low && row.ci95_high) {
       std::snprintf(interval, sizeof interval, "%.1f to %.1f", *row.ci95_low, *row.ci95_high);
     }
-    std::printf("%-8s %-5s %8s %16s %6d  %s\n", row.finger.c_str(), row.joint.c_str(), angle,
-                interval, row.views, row.qc.c_str());
+    std::printf("%-8s %-5s %8s %16s %6d  %-6s  %s\n", row.finger.c_str(), row.joint.c_str(), angle,
+                interval, row.views, row.qc.c_str(), row.why.c_str());
   }
 }
 

@@ -13,6 +13,7 @@
 
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/numeric.h"
+#include "handsplatter/handfit/shared_error.h"
 #include "handsplatter/handfit/silhouette.h"
 #include "handsplatter/reconstruct/reprojection.h"
 
@@ -33,6 +34,22 @@ void HandFitOptions::check() const {
   if (max_iterations < 1 || outline_points_per_view < 1 || cloud_points_per_finger < 1 || rounds < 1) {
     throw UsageError("the hand fit's iteration, round and point counts must be at least 1", "handfit");
   }
+}
+
+std::string_view verdict_name(Verdict verdict) {
+  switch (verdict) {
+    case Verdict::kOk: return "ok";
+    case Verdict::kWide: return "wide";
+    case Verdict::kFailed: return "failed";
+  }
+  return "?";
+}
+
+std::optional<Verdict> verdict_from_name(std::string_view name) {
+  for (Verdict v : {Verdict::kOk, Verdict::kWide, Verdict::kFailed}) {
+    if (verdict_name(v) == name) return v;
+  }
+  return std::nullopt;
 }
 
 std::optional<AngleInterval> HandFitResult::interval(JointId joint, AngleDefinition definition) const {
@@ -347,8 +364,7 @@ HandParameters unpack(const Eigen::VectorXd& v) {
 }
 
 // Every measured joint's angle under both definitions (NaN where undefined), in one order.
-Eigen::VectorXd angles_of(const HandParameters& p, Handedness hand) {
-  const HandLandmarks3 joints = joint_centres(p, hand);
+Eigen::VectorXd angles_of_joints(const HandLandmarks3& joints, Handedness hand) {
   const auto& measured = measured_joints();
   Eigen::VectorXd out(2 * measured.size());
   for (std::size_t j = 0; j < measured.size(); ++j) {
@@ -359,6 +375,38 @@ Eigen::VectorXd angles_of(const HandParameters& p, Handedness hand) {
     }
   }
   return out;
+}
+
+Eigen::VectorXd angles_of(const HandParameters& p, Handedness hand) {
+  return angles_of_joints(joint_centres(p, hand), hand);
+}
+
+// Each angle's variance from the landmark error every view shares (shared_error.h): independent
+// isotropic offsets of the joint centres, through each angle's gradient by central differences.
+// `angles` are angles_of_joints(joints), whose anatomical rows give each finger's curl.
+Eigen::VectorXd shared_error_variance(const HandLandmarks3& joints, const Eigen::VectorXd& angles,
+                                      Handedness hand) {
+  const auto& measured = measured_joints();
+  std::array<double, 5> curl{};  // thumb..small
+  for (std::size_t j = 0; j < measured.size(); ++j) {
+    if (std::isfinite(angles[2 * j])) curl[static_cast<int>(measured[j].finger)] += angles[2 * j];
+  }
+  const double palm = (joints[9] - joints[0]).norm();
+  Eigen::VectorXd variance = Eigen::VectorXd::Zero(angles.size());
+  for (int l = 0; l < 21; ++l) {
+    const double finger_curl = l == 0 ? *std::max_element(curl.begin(), curl.end())
+                                      : curl[(l - 1) / 4];
+    const double sd = shared_error_share(l, finger_curl) * palm;
+    const double h = 1e-4 * palm;
+    for (int axis = 0; axis < 3; ++axis) {
+      HandLandmarks3 plus = joints, minus = joints;
+      plus[l][axis] += h;
+      minus[l][axis] -= h;
+      const Eigen::VectorXd slope = (angles_of_joints(plus, hand) - angles_of_joints(minus, hand)) / (2 * h);
+      variance += (sd * slope).cwiseAbs2();
+    }
+  }
+  return variance;
 }
 
 // The hand's capsules as the surface terms assign points to them: the bones (finger 0..4,
@@ -788,42 +836,56 @@ HandFitResult fit_hand(const std::vector<PosedCamera>& views,
     minus[k] -= h;
     gradient.col(i) = (angles_of(unpack(plus), hand) - angles_of(unpack(minus), hand)) / (2 * h);
   }
+  const HandLandmarks3 joints = joint_centres(p, hand);
+  const Eigen::VectorXd shared = options.shared_error ? shared_error_variance(joints, angles, hand)
+                                                      : Eigen::VectorXd::Zero(angles.size());
   const auto& measured = measured_joints();
   for (std::size_t j = 0; j < measured.size(); ++j) {
     for (int d = 0; d < 2; ++d) {
       const int row = static_cast<int>(2 * j + d);
       if (!std::isfinite(angles[row]) || !gradient.row(row).allFinite()) continue;
       const double variance = gradient.row(row) * covariance * gradient.row(row).transpose();
-      const double sd = std::sqrt(std::max(0.0, variance));
+      const double sd_views = std::sqrt(std::max(0.0, variance));
+      const double sd_shared = std::sqrt(shared[row]);
+      const double sd = std::hypot(sd_views, sd_shared);
       // A pseudo-inverse gives a direction nothing constrains zero variance: an angle that moves
       // along one is not known at all, not known exactly.
       double free_motion = 0;
       for (int k : unconstrained) free_motion += std::pow(gradient.row(row).dot(eigen.eigenvectors().col(k)), 2);
-      AngleInterval interval{measured[j], d == 0 ? AngleDefinition::kAnatomical : AngleDefinition::kPaper,
-                             angles[row], angles[row] - 1.96 * sd, angles[row] + 1.96 * sd};
+      AngleInterval interval{.joint = measured[j],
+                             .definition = d == 0 ? AngleDefinition::kAnatomical : AngleDefinition::kPaper,
+                             .angle_deg = angles[row],
+                             .low_deg = angles[row] - 1.96 * sd,
+                             .high_deg = angles[row] + 1.96 * sd,
+                             .sd_views_deg = sd_views,
+                             .sd_shared_deg = sd_shared,
+                             .verdict = Verdict::kFailed,
+                             .why = {}};
       const double overshoot = beyond_range_deg(p, measured[j]);
+      char why[160];
       if (free_motion > 1e-8 * gradient.row(row).squaredNorm()) {
-        interval.qc = "not determined by the views (the fit's covariance leaves it free)";
-      } else if (!(sd > 0) || !std::isfinite(sd)) {
-        interval.qc = "the fit's covariance failed (a zero or undefined interval)";
+        interval.why = "not determined by the views (the fit's covariance leaves it free)";
+      } else if (!(sd_views > 0) || !std::isfinite(sd)) {
+        interval.why = "the fit's covariance failed (a zero or undefined interval)";
       } else if (overshoot > 3 * options.limit_sigma_deg) {
-        char why[160];
         std::snprintf(why, sizeof why,
                       "the fit bent it %.0f deg past what the joint can do (the views disagree)",
                       overshoot);
-        interval.qc = why;
+        interval.why = why;
       } else if (2 * 1.96 * sd > options.max_interval_deg) {
-        char why[160];
+        interval.verdict = Verdict::kWide;
         std::snprintf(why, sizeof why,
-                      "95%% interval of %.1f deg is wider than %.1f deg (the views do not pin this joint down)",
-                      2 * 1.96 * sd, options.max_interval_deg);
-        interval.qc = why;
+                      "95%% interval of %.1f deg is wider than %.1f deg (views %.1f, shared %.1f deg SD)",
+                      2 * 1.96 * sd, options.max_interval_deg, sd_views, sd_shared);
+        interval.why = why;
+      } else {
+        interval.verdict = Verdict::kOk;
       }
       result.intervals.push_back(interval);
     }
   }
   result.parameters = p;
-  result.joints = joint_centres(p, hand);
+  result.joints = joints;
   result.landmarks = predicted_landmarks(p, hand);
   for (int l = 0; l < 21; ++l) {
     std::vector<double> errors;

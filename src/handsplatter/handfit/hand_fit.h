@@ -18,9 +18,13 @@
 // The landmark offsets (MediaPipe's points sit along the bones, off the joint centres) are
 // estimated per subject, or held at zero when `estimate_offsets` is off.
 //
-// Intervals: the parameters' covariance from the fit (Ceres, at the solution, the landmark
-// residuals scaled by their own robust spread, and the priors), propagated to each angle through
-// the anatomical (and the paper's) definition by central differences: angle ± 1.96 SD. The
+// Intervals: two independent parts, angle ± 1.96 SD of their sum. The views' scatter: the
+// parameters' covariance from the fit (Ceres, at the solution, the landmark residuals scaled by
+// their own robust spread, and the priors), propagated to each angle through the anatomical (and
+// the paper's) definition by central differences. The error every view shares
+// (`shared_error`, shared_error.h): a systematic offset per landmark, propagated through the
+// angle's gradient with respect to the joint centres; no residual shows it, and it is most of
+// the error on curled fingers. The
 // outline and cloud terms move the solution but add no certainty to it: their hundreds of
 // points share the segmentation's and the carving's errors, so counting them would shrink the
 // intervals far below the angles' real uncertainty. So do the detections of recovered views
@@ -29,7 +33,8 @@
 // fitted into a line is a failure (its normal, and every finger's hinge, undefined); an angle
 // that moves along a direction nothing constrains is "not determined", a zero or non-finite
 // interval a covariance failure, a joint bent more than 3 limit SDs past its range a failure,
-// each with its reason in AngleInterval::qc.
+// each with its reason in AngleInterval::why. An interval wider than `max_interval_deg` is a
+// reading all the same (Verdict::kWide): its value and interval are reported, not dropped.
 //
 // Deterministic (one thread, no randomness). Pure function: safe to call from several threads.
 #pragma once
@@ -38,6 +43,7 @@
 #include <opencv2/core.hpp>
 #include <optional>
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "handsplatter/core/describe.h"
@@ -69,7 +75,11 @@ struct HandFitOptions {
   double cloud_sigma = 0.02;          // SD of a point's distance to the surface, palm lengths
   int cloud_points_per_finger = 60;   // a finger's points count as at most this many
   int rounds = 3;                     // outline and cloud points re-assigned between solves
-  // QC: a joint whose 95% interval is wider than this (high - low) is excluded.
+  // Carry the landmark error every view shares in the intervals (shared_error.h); off, they
+  // hold the views' scatter alone (the intervals before issue 36, for comparison).
+  bool shared_error = true;
+  // An interval wider than this (high - low) makes the reading `wide`: 15 deg is +-7.5, what a
+  // second examiner's goniometer adds (Ellis & Bruton 2002).
   double max_interval_deg = 15;
   // hs::Error naming the option for a value that is not positive (NaN included).
   void check() const;
@@ -77,16 +87,26 @@ struct HandFitOptions {
 HS_DESCRIBE(HandFitOptions, loss_scale_sigmas, estimate_offsets, offset_sigma, length_ratio_sigma,
             limit_sigma_deg, max_iterations, use_masks, mask_sigma_px, outline_step_px,
             outline_points_per_view, use_cloud, cloud_sigma, cloud_points_per_finger, rounds,
-            max_interval_deg)
+            shared_error, max_interval_deg)
+
+// A reading's verdict: ok (its interval within max_interval_deg), wide (a value and its interval,
+// not precise enough for a clinical decision), failed (no value: too few views, the fit failed,
+// a joint bent past what it can do, ...; the reason beside it).
+enum class Verdict { kOk, kWide, kFailed };
+std::string_view verdict_name(Verdict verdict);  // "ok", "wide", "failed"
+std::optional<Verdict> verdict_from_name(std::string_view name);
 
 struct AngleInterval {
   JointId joint;
   AngleDefinition definition = AngleDefinition::kAnatomical;
   double angle_deg = 0;
   double low_deg = 0, high_deg = 0;  // 95%
-  // "ok", or why the angle cannot be trusted: an interval wider than `max_interval_deg`, not
-  // determined by the views, a failed covariance, a joint bent past its range.
-  std::string qc = "ok";
+  double sd_views_deg = 0;           // the views' scatter
+  double sd_shared_deg = 0;          // the landmark error all views share (0 without shared_error)
+  Verdict verdict = Verdict::kOk;
+  // Why it is wide (its width) or failed (not determined by the views, a failed covariance, a
+  // joint bent past its range); empty when ok.
+  std::string why;
 };
 
 struct HandFitResult {

@@ -2,11 +2,14 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdio>
 #include <numbers>
 #include <opencv2/imgproc.hpp>
 #include <random>
 
 #include "handsplatter/core/error.h"
+#include "handsplatter/handfit/shared_error.h"
 #include "handsplatter/handfit/silhouette.h"
 #include "handsplatter/handfit/test_hand.h"
 
@@ -104,14 +107,15 @@ TEST(HandFit, AJointOnlyRecoveredViewsSeeIsNotDeterminedAndNeverZeroWide) {
   ASSERT_TRUE(fit.fitted) << fit.failure;
   const auto dip = fit.interval({Finger::kIndex, Joint::kDIP}, AngleDefinition::kAnatomical);
   ASSERT_TRUE(dip.has_value());
-  EXPECT_EQ(dip->qc, "not determined by the views (the fit's covariance leaves it free)");
+  EXPECT_EQ(dip->verdict, Verdict::kFailed);
+  EXPECT_EQ(dip->why, "not determined by the views (the fit's covariance leaves it free)");
   EXPECT_LT(std::abs(dip->angle_deg - true_angle(truth, {Finger::kIndex, Joint::kDIP})), 1.0);
   // Every other joint keeps a real interval.
   for (const JointId& j : measured_joints()) {
     const auto i = fit.interval(j, AngleDefinition::kAnatomical);
     ASSERT_TRUE(i.has_value());
     if (j == JointId{Finger::kIndex, Joint::kDIP}) continue;
-    EXPECT_EQ(i->qc, "ok") << finger_name(j.finger) << " " << joint_name(j.joint);
+    EXPECT_NE(i->verdict, Verdict::kFailed) << finger_name(j.finger) << " " << joint_name(j.joint) << ": " << i->why;
     EXPECT_GT(i->high_deg - i->low_deg, 0.05);
   }
 }
@@ -134,11 +138,13 @@ TEST(HandFit, NoisyViewsAndOutlierViewsDoNotPullTheHand) {
 }
 
 TEST(HandFit, IntervalsCoverTheTruthAtTheirLevel) {
-  // Independent pixel noise: the 95% intervals should hold about 95% of the true angles.
+  // Independent pixel noise alone: the views' scatter (no shared error) should hold about 95%
+  // of the true angles.
   const auto views = testing::arc_of_cameras(16);
   const HandParameters truth = testing::test_hand(25, 45, 20, 15, 20);
   std::mt19937 rng(3);
-  const HandFitOptions options;
+  HandFitOptions options;
+  options.shared_error = false;
   int inside = 0, total = 0;
   for (int trial = 0; trial < 30; ++trial) {
     const auto fit = fit_hand(views, project(views, truth, 2.0, rng), {}, {}, perturbed_start(truth, 3, rng),
@@ -155,6 +161,78 @@ TEST(HandFit, IntervalsCoverTheTruthAtTheirLevel) {
   const double coverage = static_cast<double>(inside) / total;
   EXPECT_GT(coverage, 0.88);
   EXPECT_LT(coverage, 0.995);
+}
+
+// Every view's landmarks moved by the same offset per landmark, drawn at the sizes shared_error.h
+// gives (its kind and its finger's true curl), then projected with pixel noise: the error no
+// residual shows.
+Observations project_with_shared_offsets(const std::vector<PosedCamera>& views,
+                                         const HandParameters& truth, double noise_px,
+                                         std::mt19937& rng) {
+  const auto joints = joint_centres(truth, Handedness::kRight);
+  std::array<double, 5> curl{};
+  for (const JointId& j : measured_joints()) curl[static_cast<int>(j.finger)] += true_angle(truth, j);
+  const double palm = (joints[9] - joints[0]).norm();
+  std::normal_distribution<double> unit(0, 1), noise(0, noise_px);
+  auto landmarks = predicted_landmarks(truth, Handedness::kRight);
+  for (int l = 0; l < 21; ++l) {
+    const double finger_curl = l == 0 ? *std::max_element(curl.begin(), curl.end()) : curl[(l - 1) / 4];
+    const double sd = shared_error_share(l, finger_curl) * palm;
+    landmarks[l] += sd * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+  }
+  Observations out;
+  for (int v = 0; v < static_cast<int>(views.size()); ++v) {
+    for (int l = 0; l < 21; ++l) {
+      const Eigen::Vector2d pixel = views[v].camera.img_from_cam(views[v].cam_from_world * landmarks[l]);
+      out[l].push_back({v, pixel + Eigen::Vector2d{noise(rng), noise(rng)}, 1.0});
+    }
+  }
+  return out;
+}
+
+TEST(HandFit, IntervalsCarryTheErrorEveryViewShares) {
+  // Offsets of known size shared by all 16 views: the views' scatter alone misses most of them;
+  // with the shared error the 95% intervals hold about 95% of the true angles. A resting and a
+  // curled hand, so that every curl class of shared_error.h takes part.
+  const auto views = testing::arc_of_cameras(16);
+  std::mt19937 rng(5);
+  HandFitOptions shared, scatter;
+  scatter.shared_error = false;
+  int inside = 0, inside_scatter = 0, total = 0;
+  for (const HandParameters& truth :
+       {testing::test_hand(25, 45, 20, 15, 20), testing::test_hand(70, 90, 50, 30, 40)}) {
+    for (int trial = 0; trial < 12; ++trial) {
+      const Observations obs = project_with_shared_offsets(views, truth, 1.5, rng);
+      const Start start = perturbed_start(truth, 3, rng);
+      const auto fit = fit_hand(views, obs, {}, {}, start, Handedness::kRight, shared);
+      const auto fit_scatter = fit_hand(views, obs, {}, {}, start, Handedness::kRight, scatter);
+      ASSERT_TRUE(fit.fitted && fit_scatter.fitted) << fit.failure;
+      for (const JointId& j : measured_joints()) {
+        for (AngleDefinition d : {AngleDefinition::kAnatomical, AngleDefinition::kPaper}) {
+          const auto i = fit.interval(j, d), k = fit_scatter.interval(j, d);
+          ASSERT_TRUE(i && k);
+          // The same fit, and never narrower than the views' scatter alone.
+          EXPECT_DOUBLE_EQ(i->angle_deg, k->angle_deg);
+          EXPECT_DOUBLE_EQ(i->sd_views_deg, k->sd_views_deg);
+          EXPECT_GT(i->sd_shared_deg, 0);
+          EXPECT_EQ(k->sd_shared_deg, 0);
+          EXPECT_GE(i->high_deg - i->low_deg, k->high_deg - k->low_deg);
+          if (d != AngleDefinition::kAnatomical) continue;
+          const double t = true_angle(truth, j);
+          inside += i->low_deg <= t && t <= i->high_deg;
+          inside_scatter += k->low_deg <= t && t <= k->high_deg;
+          ++total;
+        }
+      }
+    }
+  }
+  const double coverage = static_cast<double>(inside) / total;
+  const double coverage_scatter = static_cast<double>(inside_scatter) / total;
+  std::printf("coverage over %d angles: %.3f with the shared error, %.3f with the views' scatter alone\n",
+              total, coverage, coverage_scatter);
+  EXPECT_GT(coverage, 0.88);
+  EXPECT_LT(coverage, 0.995);
+  EXPECT_LT(coverage_scatter, 0.7);
 }
 
 TEST(HandFit, EstimatesLandmarkOffsetsFromBentFingers) {

@@ -54,21 +54,28 @@ std::vector<MeasuredAngle> angle_rows(const HandEstimate& hand, AngleDefinition 
     if (interval) {
       row.ci95_low = interval->low_deg;
       row.ci95_high = interval->high_deg;
-      if (interval->qc != "ok" && problems.empty()) problems = interval->qc;
+      row.sd_views_deg = interval->sd_views_deg;
+      row.sd_shared_deg = interval->sd_shared_deg;
+      if (interval->verdict == handfit::Verdict::kFailed && problems.empty()) problems = interval->why;
     }
-    if (problems.empty()) {
-      row.angle_deg = joint_angle_deg(points, joint, definition, handedness);
-      row.qc = row.angle_deg ? "ok" : "degenerate geometry (points coincide)";
-      if (row.angle_deg && !within_joint_limits(*row.angle_deg)) {
-        std::ostringstream why;
-        why << std::fixed << std::setprecision(0) << "angle of " << *row.angle_deg
-            << " deg is beyond what a joint can do (" << kMostHyperextensionDeg << " to "
-            << kMostFlexionDeg << "): the views' landmarks disagree";
-        row.angle_deg.reset();
-        row.qc = why.str();
-      }
+    if (!problems.empty()) {
+      row.why = problems;
+      rows.push_back(std::move(row));
+      continue;
+    }
+    row.angle_deg = joint_angle_deg(points, joint, definition, handedness);
+    if (!row.angle_deg) {
+      row.why = "degenerate geometry (points coincide)";
+    } else if (!within_joint_limits(*row.angle_deg)) {
+      std::ostringstream why;
+      why << std::fixed << std::setprecision(0) << "angle of " << *row.angle_deg
+          << " deg is beyond what a joint can do (" << kMostHyperextensionDeg << " to "
+          << kMostFlexionDeg << "): the views' landmarks disagree";
+      row.angle_deg.reset();
+      row.why = why.str();
     } else {
-      row.qc = problems;
+      row.qc = interval ? interval->verdict : handfit::Verdict::kOk;
+      if (interval) row.why = interval->why;
     }
     rows.push_back(std::move(row));
   }
@@ -79,15 +86,17 @@ using stats::csv_field;
 
 void write_angles_csv(const std::vector<MeasuredAngle>& rows, const std::filesystem::path& path) {
   std::ostringstream out;
-  out << "subject,hand,finger,joint,angle_deg,ci95_low,ci95_high,method,views,qc\n";
+  out << "subject,hand,finger,joint,angle_deg,ci95_low,ci95_high,sd_views_deg,sd_shared_deg,method,"
+         "views,qc,why\n";
   for (const auto& r : rows) {
     out << csv_field(r.subject) << ',' << handedness_name(r.hand) << ',' << finger_name(r.joint.finger)
         << ',' << joint_name(r.joint.joint) << ',';
-    for (const auto& value : {r.angle_deg, r.ci95_low, r.ci95_high}) {
+    for (const auto& value : {r.angle_deg, r.ci95_low, r.ci95_high, r.sd_views_deg, r.sd_shared_deg}) {
       if (value) out << std::fixed << std::setprecision(2) << *value;
       out << ',';
     }
-    out << csv_field(r.method) << ',' << r.views << ',' << csv_field(r.qc) << '\n';
+    out << csv_field(r.method) << ',' << r.views << ',' << handfit::verdict_name(r.qc) << ','
+        << csv_field(r.why) << '\n';
   }
   write_text_atomic(path, out.str());
 }

@@ -114,7 +114,7 @@ TEST(JointEstimation, RobustTriangulationRecoversTheAnglesClosely) {
   for (const auto& row : rows) {
     const double truth =
         *joint_angle_deg(scene.truth, row.joint, AngleDefinition::kAnatomical, Handedness::kRight);
-    ASSERT_TRUE(row.angle_deg.has_value()) << row.qc;
+    ASSERT_TRUE(row.angle_deg.has_value()) << row.why;
     // Sub-millimetre points on 20-45 mm bones: the angle error stays within a few degrees.
     EXPECT_NEAR(*row.angle_deg, truth, 3.0) << finger_name(row.joint.finger) << " "
                                             << joint_name(row.joint.joint);
@@ -169,7 +169,7 @@ TEST(JointEstimation, FingerFitCorrectsLandmarksOffTheJoints) {
                                             scene.masks, cloud, nullptr, Handedness::kRight, JointEstimationOptions{});
     for (const auto& row : angle_rows(hand, AngleDefinition::kPaper, Handedness::kRight, "s1")) {
       if (row.joint.finger == Finger::kThumb || row.joint.joint == Joint::kMCP) continue;
-      ASSERT_TRUE(row.angle_deg.has_value()) << row.qc;
+      ASSERT_TRUE(row.angle_deg.has_value()) << row.why;
       EXPECT_EQ(row.method, r == Refinement::kNone ? "robust+none+paper" : "robust+fingerfit+paper");
       const double truth = *joint_angle_deg(scene.truth, row.joint, AngleDefinition::kPaper, Handedness::kRight);
       error[r == Refinement::kFingerFit] += std::abs(*row.angle_deg - truth);
@@ -191,7 +191,7 @@ TEST(JointEstimation, PoorCoverageIsExcludedWithAReason) {
   const auto rows = angle_rows(rows_source, AngleDefinition::kPaper, Handedness::kRight, "s1");
   for (const auto& row : rows) {
     EXPECT_FALSE(row.angle_deg.has_value());
-    EXPECT_NE(row.qc.find("views"), std::string::npos) << row.qc;
+    EXPECT_NE(row.why.find("views"), std::string::npos) << row.why;
   }
 }
 
@@ -245,9 +245,9 @@ TEST(AngleRows, AnImpossibleAngleIsExcludedWithTheReason) {
     for (const auto& row : angle_rows(hand, d, Handedness::kRight, "s1")) {
       if (row.joint == JointId{Finger::kIndex, Joint::kDIP}) {
         EXPECT_FALSE(row.angle_deg.has_value()) << *row.angle_deg;
-        EXPECT_NE(row.qc.find("beyond what a joint can do"), std::string::npos) << row.qc;
+        EXPECT_NE(row.why.find("beyond what a joint can do"), std::string::npos) << row.why;
       } else {
-        EXPECT_TRUE(row.angle_deg.has_value()) << row.qc;
+        EXPECT_TRUE(row.angle_deg.has_value()) << row.why;
       }
     }
   }
@@ -275,7 +275,7 @@ TEST(JointEstimation, HandFitGivesEveryAngleAnIntervalAroundTheTruth) {
   for (const auto& row : rows) {
     EXPECT_EQ(row.method, "robust+handfit+anatomical");
     ASSERT_TRUE(row.angle_deg && row.ci95_low && row.ci95_high)
-        << finger_name(row.joint.finger) << " " << joint_name(row.joint.joint) << ": " << row.qc;
+        << finger_name(row.joint.finger) << " " << joint_name(row.joint.joint) << ": " << row.why;
     EXPECT_LE(*row.ci95_low, *row.angle_deg);
     EXPECT_GE(*row.ci95_high, *row.angle_deg);
     const double truth = *joint_angle_deg(scene.truth, row.joint, AngleDefinition::kAnatomical,
@@ -285,17 +285,19 @@ TEST(JointEstimation, HandFitGivesEveryAngleAnIntervalAroundTheTruth) {
   }
 }
 
-TEST(JointEstimation, HandFitExcludesAJointWhoseIntervalIsTooWide) {
+TEST(JointEstimation, HandFitReportsAJointWhoseIntervalIsTooWideAsWide) {
   const Scene scene(1.0);
   JointEstimationOptions options;
   options.handfit.max_interval_deg = 1e-3;  // no real interval is this narrow
   const auto hand = estimate_hand(Triangulation::kRobust, Refinement::kHandFit, scene.views,
                                   observations_by_landmark(scene.observations), scene.masks, {},
                                   nullptr, Handedness::kRight, options);
+  // A reading all the same: its value and interval, flagged, not deleted.
   for (const auto& row : angle_rows(hand, AngleDefinition::kAnatomical, Handedness::kRight, "s1")) {
-    EXPECT_FALSE(row.angle_deg);
-    EXPECT_NE(row.qc.find("95% interval"), std::string::npos) << row.qc;
-    EXPECT_TRUE(row.ci95_low && row.ci95_high);  // kept, so the reader sees how wide
+    EXPECT_EQ(row.qc, handfit::Verdict::kWide);
+    EXPECT_TRUE(row.angle_deg);
+    EXPECT_NE(row.why.find("95% interval"), std::string::npos) << row.why;
+    EXPECT_TRUE(row.ci95_low && row.ci95_high);
   }
 }
 
@@ -309,8 +311,8 @@ TEST(JointEstimation, AFailedHandFitGivesItsReasonOncePerJoint) {
   ASSERT_FALSE(hand.fit->fitted);
   for (const auto& row : angle_rows(hand, AngleDefinition::kAnatomical, Handedness::kRight, "s1")) {
     EXPECT_FALSE(row.angle_deg);
-    EXPECT_EQ(row.qc, "hand fit failed: " + hand.fit->failure);
-    EXPECT_NE(row.qc.find("wrist"), std::string::npos) << row.qc;
+    EXPECT_EQ(row.why, "hand fit failed: " + hand.fit->failure);
+    EXPECT_NE(row.why.find("wrist"), std::string::npos) << row.why;
   }
 }
 
@@ -327,8 +329,8 @@ TEST(JointEstimation, AHandTheDetectorFoundInTooFewViewsIsNotMeasuredByAnyMethod
     EXPECT_NE(hand.failure.find("found the hand in only 3 of the 16 views (4 needed"), std::string::npos)
         << hand.failure;
     for (const auto& row : angle_rows(hand, AngleDefinition::kAnatomical, Handedness::kRight, "s1")) {
-      EXPECT_FALSE(row.angle_deg) << row.qc;
-      EXPECT_EQ(row.qc, hand.failure);
+      EXPECT_FALSE(row.angle_deg) << row.why;
+      EXPECT_EQ(row.why, hand.failure);
     }
   }
   // With one more detected view it is measured, and no interval is zero or misses the truth by
@@ -339,7 +341,7 @@ TEST(JointEstimation, AHandTheDetectorFoundInTooFewViewsIsNotMeasuredByAnyMethod
                                   nullptr, Handedness::kRight, JointEstimationOptions{});
   EXPECT_TRUE(hand.failure.empty());
   for (const auto& row : angle_rows(hand, AngleDefinition::kAnatomical, Handedness::kRight, "s1")) {
-    ASSERT_TRUE(row.ci95_low && row.ci95_high) << row.qc;
+    ASSERT_TRUE(row.ci95_low && row.ci95_high) << row.why;
     EXPECT_GT(*row.ci95_high - *row.ci95_low, 0.1);
     if (!row.angle_deg) continue;
     const double truth = *joint_angle_deg(scene.truth, row.joint, AngleDefinition::kAnatomical,
@@ -361,13 +363,15 @@ TEST(JointEstimation, RecoveredViewsMoveTheFitButAddNoCertainty) {
   ASSERT_TRUE(all.fit && all.fit->fitted && few.fit && few.fit->fitted);
   // The same solution (the detected flag weighs nothing in the fit itself) ...
   for (int l = 0; l < 21; ++l) EXPECT_LT((all.fit->joints[l] - few.fit->joints[l]).norm(), 1e-9);
-  // ... with intervals as wide as five views give, not sixteen.
+  // ... with the views' scatter five views give, not sixteen (the shared error is the same).
   for (const JointId& joint : measured_joints()) {
     const auto a = all.fit->interval(joint, AngleDefinition::kAnatomical);
     const auto f = few.fit->interval(joint, AngleDefinition::kAnatomical);
     ASSERT_TRUE(a && f);
-    EXPECT_GT(f->high_deg - f->low_deg, 1.3 * (a->high_deg - a->low_deg))
+    EXPECT_GT(f->sd_views_deg, 1.3 * a->sd_views_deg)
         << finger_name(joint.finger) << " " << joint_name(joint.joint);
+    EXPECT_DOUBLE_EQ(f->sd_shared_deg, a->sd_shared_deg);
+    EXPECT_GT(f->high_deg - f->low_deg, a->high_deg - a->low_deg);
   }
 }
 

@@ -593,9 +593,12 @@ ResultAngle result_angle(const MeasuredAngle& r) {
           .angle_deg = r.angle_deg,
           .ci95_low = r.ci95_low,
           .ci95_high = r.ci95_high,
+          .sd_views_deg = r.sd_views_deg,
+          .sd_shared_deg = r.sd_shared_deg,
           .method = r.method,
           .views = r.views,
-          .qc = r.qc};
+          .qc = std::string(handfit::verdict_name(r.qc)),
+          .why = r.why};
 }
 
 // The capture's own checks (report/measure_result.h ResultCapture), each problem also a warning:
@@ -644,7 +647,8 @@ MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::fil
     for (auto* rows : {&all_rows, &default_rows}) {
       for (MeasuredAngle& row : *rows) {
         row.angle_deg.reset();
-        row.qc = *problem;
+        row.qc = handfit::Verdict::kFailed;
+        row.why = *problem;
       }
     }
   }

@@ -86,15 +86,17 @@ TEST(Measure, PhotosToAnglesWithTrueCameras) {
                 result.stages["landmarks"]["recovered_from_projection"].get<int>(),
             17);  // 70% of the views
 
-  // Against the truth: the default hand fit gives every joint an interval and measures those it
-  // pins down (at this small image size the DIPs' intervals are wide); every joint it leaves out
-  // says why; what it measures is within a clinically plain range.
+  // Against the truth: the default hand fit gives every joint a value and an interval (at this
+  // small image size the DIPs' intervals are wide: those readings say so); what it measures is
+  // within a clinically plain range.
   EXPECT_EQ(result.default_method, "robust+handfit+anatomical");
   ASSERT_EQ(result.angles.size(), 14u);
   for (const ResultAngle& a : result.angles) {
     EXPECT_TRUE(a.ci95_low && a.ci95_high) << a.finger << " " << a.joint;
-    if (!a.angle_deg) {
-      EXPECT_NE(a.qc.find("95% interval of"), std::string::npos) << a.qc;
+    EXPECT_TRUE(a.angle_deg) << a.finger << " " << a.joint << ": " << a.why;
+    EXPECT_TRUE(a.qc == "ok" || a.qc == "wide") << a.qc;
+    if (a.qc == "wide") {
+      EXPECT_NE(a.why.find("95% interval of"), std::string::npos) << a.why;
     }
   }
   const auto agreement = testing::agreement_with_truth(capture() / "truth" / "angles.csv", out / "angles.csv");

@@ -22,8 +22,8 @@ MeasureResult small_result() {
   r.default_method = "robust+none+anatomical";
   r.hand_frame = ResultHandFrame{.centroid = {0.1, 0.2, 3.0}, .axis = {1.0, 0.0, 0.0}, .length = 0.5};
   r.points = {{"robust+none", points}};
-  r.angles = {{.finger = "index", .joint = "PIP", .angle_deg = 31.6},
-              {.finger = "small", .joint = "DIP", .qc = "few views"},
+  r.angles = {{.finger = "index", .joint = "PIP", .angle_deg = 31.6, .qc = "ok"},
+              {.finger = "small", .joint = "DIP", .qc = "failed", .why = "few views"},
               {.finger = "thumb", .joint = "IP", .angle_deg = 10.0, .ci95_low = 4.0, .ci95_high = 16.0}};
   return r;
 }

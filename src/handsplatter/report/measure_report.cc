@@ -22,6 +22,7 @@ table { border-collapse: collapse; margin: 0.5em 0; }
 th, td { border-bottom: 1px solid #ccc; padding: 0.25em 0.8em; text-align: left; }
 td.num { text-align: right; font-variant-numeric: tabular-nums; white-space: nowrap; }
 tr.excluded td { color: #a00; }
+tr.wide td { color: #888; }
 .note { color: #555; font-size: 0.9em; }
 .capture-problems { border: 2px solid #a00; background: #fff4f4; padding: 0.4em 1em; }
 figure { display: inline-block; margin: 0.5em; vertical-align: top; max-width: 28em; }
@@ -68,13 +69,15 @@ void angles_section(std::ostringstream& out, const MeasureResult& result) {
     out << "<p>Method <code>" << html_escape(method) << "</code>. " << definition_sentence(method)
         << " The other methods this run could compute are in <code>angles_all.csv</code> (those that read the splat cloud only when it was made).</p>\n";
   }
-  int measured = 0;
+  int measured = 0, ok = 0;
   bool intervals = false;
   for (const ResultAngle& row : result.angles) intervals = intervals || row.ci95_low.has_value();
   std::ostringstream rows;
   for (const ResultAngle& row : result.angles) {
     if (row.angle_deg) ++measured;
-    rows << "<tr" << (row.angle_deg ? "" : " class=\"excluded\"") << "><td>"
+    if (row.angle_deg && row.qc == "ok") ++ok;
+    const char* row_class = !row.angle_deg ? " class=\"excluded\"" : row.qc == "wide" ? " class=\"wide\"" : "";
+    rows << "<tr" << row_class << "><td>"
          << html_escape(row.finger) << "</td><td>" << html_escape(row.joint)
          << "</td><td class=\"num\">"
          << (row.angle_deg ? fixed(*row.angle_deg, 1) + "&deg;" : "not measured");
@@ -85,15 +88,21 @@ void angles_section(std::ostringstream& out, const MeasureResult& result) {
                    : "");
     }
     rows << "</td><td class=\"num\">" << row.views << "</td><td>" << html_escape(row.qc)
-         << "</td></tr>\n";
+         << (row.why.empty() ? "" : ": " + html_escape(row.why)) << "</td></tr>\n";
   }
   const int total = static_cast<int>(result.angles.size());
-  out << "<p><b>" << measured << " of " << total << " joints measured.</b>"
-      << (measured < total ? " A joint that failed quality control has no angle and the reason "
-                             "instead: no number is better than a wrong one."
+  out << "<p><b>" << measured << " of " << total << " joints measured, " << ok
+      << " of them precisely enough for a clinical decision (ok).</b>"
+      << (measured > ok ? " A <span style=\"color:#888\">grey</span> (wide) reading has a value and its "
+                          "interval, but the interval is wider than a second examiner's "
+                          "goniometer would add: read it as a range, not a number."
+                        : "")
+      << (measured < total ? " A joint that failed has no angle and the reason instead: no number "
+                             "is better than a wrong one."
                            : "")
-      << (intervals ? " The interval is the hand fit's 95% interval for the angle: it reflects the "
-                      "spread of the views' landmarks, not errors they share, so it can be too narrow."
+      << (intervals ? " The interval is the hand fit's 95% interval for the angle: the spread of "
+                      "the views' landmarks and the error they all share (MediaPipe's points are "
+                      "not joint centres, least so on a curled finger)."
                     : "")
       << "</p>\n<table>\n<tr><th>finger</th><th>joint</th><th>angle</th>"
       << (intervals ? "<th>95% interval</th>" : "")

@@ -16,13 +16,29 @@ MeasureResult example_result() {
   r.hand_source = "option";
   r.default_method = "robust+none+anatomical";
   r.angles = {{.finger = "index", .joint = "PIP", .angle_deg = 23.456, .views = 16, .qc = "ok"},
-              {.finger = "small", .joint = "DIP", .views = 3, .qc = "seen in 3 of 24 views"}};
+              {.finger = "small", .joint = "DIP", .views = 3, .qc = "failed", .why = "seen in 3 of 24 views"}};
   r.stages = {{"poses", {{"source", "colmap"}, {"registered", 22}, {"total", 24}}}};
   r.skipped_photos = {"notes.txt: not an image file"};
   r.timings_s = {{"poses", 61.2}, {"splats", 40.0}, {"cloud", 2.0}};
   r.stages_reused = {{"poses", true}, {"splats", false}};
   r.options = {{"max_size", 1280}};
   return r;
+}
+
+TEST(MeasureReport, AWideReadingIsGreyWithItsValueIntervalAndReason) {
+  MeasureResult r = example_result();
+  r.angles.push_back({.finger = "middle", .joint = "PIP", .angle_deg = 71.24, .ci95_low = 52.0,
+                      .ci95_high = 90.5, .views = 20, .qc = "wide",
+                      .why = "95% interval of 38.5 deg is wider than 15.0 deg"});
+  const std::string html = measure_report_html(r, {});
+  EXPECT_NE(html.find("2 of 3 joints measured, 1 of them precisely enough"), std::string::npos);
+  const auto row = html.find("<tr class=\"wide\"><td>middle</td><td>PIP</td>");
+  ASSERT_NE(row, std::string::npos);
+  const std::string line = html.substr(row, html.find("</tr>", row) - row);
+  EXPECT_NE(line.find("71.2&deg;"), std::string::npos) << line;
+  EXPECT_NE(line.find("52.0 to 90.5&deg;"), std::string::npos) << line;
+  EXPECT_NE(line.find("wide: 95% interval of 38.5 deg"), std::string::npos) << line;
+  EXPECT_NE(html.find("tr.wide td { color: #888; }"), std::string::npos);
 }
 
 TEST(MeasureReport, ListsAnglesAndGivesTheReasonForAnExcludedJoint) {
@@ -47,7 +63,7 @@ TEST(MeasureReport, ShowsTheIntervalsOnlyWhenTheMethodGivesThem) {
   const std::string html = measure_report_html(result, {});
   EXPECT_NE(html.find("<th>95% interval</th>"), std::string::npos);
   EXPECT_NE(html.find("20.0 to 27.0&deg;"), std::string::npos);
-  EXPECT_NE(html.find("not errors they share"), std::string::npos) << "what the interval leaves out";
+  EXPECT_NE(html.find("the error they all share"), std::string::npos) << "what the interval holds";
 }
 
 TEST(MeasureReport, TheCapturesProblemsComeBeforeAnyAngle) {

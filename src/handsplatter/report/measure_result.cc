@@ -20,10 +20,10 @@ std::optional<std::string> MeasureResult::nothing_measured() const {
   if (!capture.problems.empty()) return capture.problems.front();
   if (angles.empty()) return std::string("no joint was measured");
   const bool one_reason = std::all_of(angles.begin(), angles.end(),
-                                      [&](const ResultAngle& a) { return a.qc == angles.front().qc; });
-  if (one_reason) return angles.front().qc;
+                                      [&](const ResultAngle& a) { return a.why == angles.front().why; });
+  if (one_reason) return angles.front().why;
   return "every joint failed its checks (the reasons are in angles.csv; the first, " +
-         angles.front().finger + " " + angles.front().joint + ": " + angles.front().qc + ")";
+         angles.front().finger + " " + angles.front().joint + ": " + angles.front().why + ")";
 }
 
 std::string measure_result_text(const MeasureResult& result) {

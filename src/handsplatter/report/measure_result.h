@@ -19,18 +19,22 @@
 namespace hs {
 
 // Bumped whenever a field changes meaning, is added or removed.
-inline constexpr int kMeasureResultFormat = 2;
+inline constexpr int kMeasureResultFormat = 3;
 
 // One joint's row of angles.csv (the default method).
 struct ResultAngle {
-  std::string finger{}, joint{};            // goniometry's names
-  std::optional<double> angle_deg{};      // empty when quality control excluded it
+  std::string finger{}, joint{};                  // goniometry's names
+  std::optional<double> angle_deg{};              // empty when failed
   std::optional<double> ci95_low{}, ci95_high{};  // the hand fit's 95% interval, when it gives one
+  // Its two parts (SDs, degrees): the views' scatter, the landmark error they all share.
+  std::optional<double> sd_views_deg{}, sd_shared_deg{};
   std::string method{};
-  int views = 0;                        // fewest views behind any point the angle uses
-  std::string qc{};                       // "ok" or why excluded
+  int views = 0;       // fewest views behind any point the angle uses
+  std::string qc{};    // "ok", "wide" or "failed" (handfit::Verdict)
+  std::string why{};   // why wide or failed; empty when ok
 };
-HS_DESCRIBE(ResultAngle, finger, joint, angle_deg, ci95_low, ci95_high, method, views, qc)
+HS_DESCRIBE(ResultAngle, finger, joint, angle_deg, ci95_low, ci95_high, sd_views_deg, sd_shared_deg,
+            method, views, qc, why)
 
 // One of the 21 hand points of one method.
 struct ResultPoint {

@@ -16,9 +16,9 @@ MeasureResult some_result() {
   r.hand_source = "mediapipe";
   r.default_method = "robust+none+anatomical";
   r.angles = {{.finger = "index", .joint = "PIP", .angle_deg = 41.5, .ci95_low = 39.0,
-               .ci95_high = 44.0, .method = "robust+none+anatomical", .views = 18, .qc = "ok"},
+               .ci95_high = 44.0, .method = "robust+none+anatomical", .views = 18, .qc = "ok", .why = ""},
               {.finger = "small", .joint = "DIP", .method = "robust+none+anatomical", .views = 2,
-               .qc = "seen in 2 views"}};
+               .qc = "failed", .why = "seen in 2 views"}};
   r.points["robust+none"] = std::vector<ResultPoint>(21);
   r.points["robust+none"][3].position = std::array<double, 3>{1, 2, 3};
   r.points["robust+none"][3].reprojection_px = 1.5;
@@ -72,14 +72,15 @@ TEST(MeasureResult, SaysWhyNothingWasMeasured) {
   MeasureResult r = some_result();
   EXPECT_FALSE(r.nothing_measured().has_value()) << "the index PIP has an angle";
   r.angles[0].angle_deg.reset();
-  r.angles[0].qc = "interval too wide";
+  r.angles[0].qc = "failed";
+  r.angles[0].why = "not determined by the views";
   EXPECT_EQ(*r.nothing_measured(), "the 20 registered views were taken from 2 positions");
   r.capture.problems.clear();
   EXPECT_EQ(*r.nothing_measured(),
             "every joint failed its checks (the reasons are in angles.csv; the first, index PIP: "
-            "interval too wide)");
-  r.angles[1].qc = r.angles[0].qc;
-  EXPECT_EQ(*r.nothing_measured(), "interval too wide");
+            "not determined by the views)");
+  r.angles[1].why = r.angles[0].why;
+  EXPECT_EQ(*r.nothing_measured(), "not determined by the views");
 }
 
 TEST(MeasureResult, RefusesAnotherVersionOrAHandEditedFileNamingIt) {
@@ -88,12 +89,12 @@ TEST(MeasureResult, RefusesAnotherVersionOrAHandEditedFileNamingIt) {
   EXPECT_NE(error_of("[1, 2]").find("not a JSON object"), std::string::npos);
   json old = j;
   old.erase("format");  // what every HandSplatter before the format field wrote
-  EXPECT_NE(error_of(old.dump()).find("another HandSplatter version (format none; this one reads 2)"),
+  EXPECT_NE(error_of(old.dump()).find("another HandSplatter version (format none; this one reads 3)"),
             std::string::npos);
-  old["format"] = 1;  // before the capture's checks
-  EXPECT_NE(error_of(old.dump()).find("format 1"), std::string::npos);
-  old["format"] = 3;
-  EXPECT_NE(error_of(old.dump()).find("format 3"), std::string::npos);
+  old["format"] = 2;  // before the verdicts (qc ok, wide, failed and why)
+  EXPECT_NE(error_of(old.dump()).find("format 2"), std::string::npos);
+  old["format"] = 4;
+  EXPECT_NE(error_of(old.dump()).find("format 4"), std::string::npos);
   json edited = j;
   edited.erase("angles");
   EXPECT_NE(error_of(edited.dump()).find("angles"), std::string::npos);

@@ -182,7 +182,8 @@ StudyPage load_study_page(const fs::path& out_dir) {
                          stats::Grouping::kFingerJoint};
     options.repeated = stats::parse_estimator(config.estimator);
     stats::Matching matching =
-        stats::match_tables(stats::read_angle_table(config.reference), page.angles);
+        stats::match_tables(stats::read_angle_table(config.reference), page.angles,
+                            stats::parse_included_verdicts(config.include, "workflow.json include"));
     if (!matching.pairs.empty()) {
       page.agreement = stats::analyse_agreement(std::move(matching), options);
     }

@@ -171,6 +171,16 @@ std::string format_agreement_table(const AgreementReport& report, PrintedCi ci) 
     if (rows.size() > kListed) out << "  ... and " << rows.size() - kListed << " more\n";
   };
   list("Excluded (empty angle_deg)", m.excluded);
+  if (!m.left_out.empty()) {
+    out << "\n" << m.left_out.size() << " readings with a value left out by their verdict "
+        << "(the qc column; --include chooses which verdicts count):\n";
+    for (std::size_t i = 0; i < m.left_out.size() && i < kListed; ++i) {
+      const UnpairedRow& r = m.left_out[i];
+      out << "  " << side_name(r.side) << " line " << r.row.line << ": " << r.row.key.to_string()
+          << " (" << r.row.qc << ")\n";
+    }
+    if (m.left_out.size() > kListed) out << "  ... and " << m.left_out.size() - kListed << " more\n";
+  }
   list("Without a partner in the other table", m.unmatched);
   return out.str();
 }

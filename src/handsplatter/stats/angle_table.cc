@@ -6,6 +6,7 @@
 #include <cmath>
 #include <fstream>
 #include <map>
+#include <sstream>
 
 #include "handsplatter/core/error.h"
 #include "handsplatter/stats/csv.h"
@@ -39,6 +40,7 @@ struct Columns {
   int finger = -1;
   int joint = -1;
   int angle = -1;
+  int qc = -1;
 };
 
 Columns find_columns(const CsvRecord& header, const std::string& source) {
@@ -47,7 +49,8 @@ Columns find_columns(const CsvRecord& header, const std::string& source) {
                                         {"hand", &c.hand},
                                         {"finger", &c.finger},
                                         {"joint", &c.joint},
-                                        {"angle_deg", &c.angle}};
+                                        {"angle_deg", &c.angle},
+                                        {"qc", &c.qc}};
   for (std::size_t i = 0; i < header.fields.size(); ++i) {
     auto it = wanted.find(lower(trim(header.fields[i])));
     if (it == wanted.end()) continue;
@@ -128,6 +131,7 @@ AngleTable read_angle_table(std::istream& in, const std::string& source) {
       throw Error("empty hand (the table has a hand column)", at_line(source, record.line));
     }
     row.angle_deg = parse_angle(record.fields[columns.angle], source, record.line);
+    if (columns.qc >= 0) row.qc = lower(trim(record.fields[columns.qc]));
     table.rows.push_back(std::move(row));
   }
   return table;
@@ -165,7 +169,11 @@ std::map<AngleKey, const AngleRow*> index_rows(const AngleTable& table, bool by_
 
 }  // namespace
 
-Matching match_tables(const AngleTable& reference, const AngleTable& measured) {
+Matching match_tables(const AngleTable& reference, const AngleTable& measured,
+                      const std::vector<std::string>& include) {
+  auto included = [&](const AngleRow& row) {
+    return row.qc.empty() || std::find(include.begin(), include.end(), row.qc) != include.end();
+  };
   Matching m;
   m.by_hand = reference.has_hand && measured.has_hand;
   const auto ref_index = index_rows(reference, m.by_hand);
@@ -180,7 +188,10 @@ Matching match_tables(const AngleTable& reference, const AngleTable& measured) {
     const AngleRow& meas = *it->second;
     if (!ref.angle_deg) m.excluded.push_back({Side::kReference, ref});
     if (!meas.angle_deg) m.excluded.push_back({Side::kMeasured, meas});
-    if (ref.angle_deg && meas.angle_deg) {
+    const bool ref_in = included(ref), meas_in = included(meas);
+    if (ref.angle_deg && !ref_in) m.left_out.push_back({Side::kReference, ref});
+    if (meas.angle_deg && !meas_in) m.left_out.push_back({Side::kMeasured, meas});
+    if (ref.angle_deg && meas.angle_deg && ref_in && meas_in) {
       m.pairs.push_back({key, *ref.angle_deg, *meas.angle_deg, ref.line, meas.line});
     }
   }
@@ -190,6 +201,21 @@ Matching match_tables(const AngleTable& reference, const AngleTable& measured) {
     }
   }
   return m;
+}
+
+std::vector<std::string> parse_included_verdicts(const std::string& comma_list, const std::string& option) {
+  std::vector<std::string> verdicts;
+  std::stringstream in(comma_list);
+  std::string item;
+  while (std::getline(in, item, ',')) {
+    item = lower(trim(item));
+    if (item != "ok" && item != "wide") {
+      throw UsageError("'" + item + "' is not a verdict with a value (ok, wide)", option);
+    }
+    if (std::find(verdicts.begin(), verdicts.end(), item) == verdicts.end()) verdicts.push_back(item);
+  }
+  if (verdicts.empty()) throw UsageError("no verdict given (ok, or ok,wide)", option);
+  return verdicts;
 }
 
 }  // namespace hs::stats

@@ -5,7 +5,9 @@
 // any case; `hand` optional; other columns ignored). Keys are trimmed; finger and hand are
 // compared in lower case, joint in upper case ("Index" = "index", "pip" = "PIP"). angle_deg is a
 // number in degrees within [-360, 360]; an empty cell or NA means "excluded" (kept, reported).
-// Rows whose cells are all empty (",,,," from a spreadsheet) are skipped.
+// Rows whose cells are all empty (",,,," from a spreadsheet) are skipped. An optional `qc` column
+// holds HandSplatter's verdict of each reading (ok, wide, failed; angles.csv since format 3):
+// matching pairs only the verdicts asked for (default ok) and returns the others as left out.
 // Anything else is an hs::Error with "file line N": a missing column, a short row, a bad number.
 //
 //   AngleTable ref = read_angle_table("goniometer.csv");
@@ -39,6 +41,7 @@ struct AngleKey {
 struct AngleRow {
   AngleKey key;
   std::optional<double> angle_deg;  // nullopt: excluded
+  std::string qc;                   // the qc column, lower case; empty without one
   std::uint64_t line = 0;
 };
 
@@ -74,8 +77,16 @@ struct Matching {
   std::vector<MatchedPair> pairs;      // in the reference table's order
   std::vector<UnpairedRow> unmatched;  // a key only one table has
   std::vector<UnpairedRow> excluded;   // a key both have, excluded on this side
+  std::vector<UnpairedRow> left_out;   // a value whose qc is not among the verdicts included
 };
 
-Matching match_tables(const AngleTable& reference, const AngleTable& measured);
+// `include`: the qc verdicts a row with a value may have to be paired (rows of a table without a
+// qc column always may).
+Matching match_tables(const AngleTable& reference, const AngleTable& measured,
+                      const std::vector<std::string>& include = {"ok"});
+
+// "ok" or "ok,wide" (any order, any case) as match_tables' `include`; anything else is an
+// hs::UsageError naming `option`.
+std::vector<std::string> parse_included_verdicts(const std::string& comma_list, const std::string& option);
 
 }  // namespace hs::stats

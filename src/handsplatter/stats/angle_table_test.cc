@@ -94,6 +94,34 @@ TEST(AngleTable, MatchingReportsUnmatchedAndExcludedRows) {
   EXPECT_EQ(m.unmatched[1].row.key.subject, "s3");
 }
 
+TEST(AngleTable, VerdictsNotIncludedAreLeftOutAndCounted) {
+  const AngleTable reference = parse(
+      "subject,finger,joint,angle_deg\n"
+      "s1,index,PIP,40\n"
+      "s1,index,DIP,20\n"
+      "s1,small,PIP,50\n");
+  const AngleTable measured = parse(
+      "subject,finger,joint,angle_deg,qc,why\n"
+      "s1,index,PIP,42,ok,\n"
+      "s1,index,DIP,31,Wide,95% interval of 30 deg\n"
+      "s1,small,PIP,,failed,too few views\n");
+  EXPECT_EQ(measured.rows[1].qc, "wide");
+  const Matching ok = match_tables(reference, measured);
+  ASSERT_EQ(ok.pairs.size(), 1u);
+  EXPECT_EQ(ok.pairs[0].key.joint, "PIP");
+  ASSERT_EQ(ok.left_out.size(), 1u);
+  EXPECT_EQ(ok.left_out[0].row.key.joint, "DIP");
+  EXPECT_EQ(ok.excluded.size(), 1u);  // the failed one: no value
+  const Matching both = match_tables(reference, measured, parse_included_verdicts("wide, OK", "--include"));
+  EXPECT_EQ(both.pairs.size(), 2u);
+  EXPECT_TRUE(both.left_out.empty());
+  // A table without a qc column (a goniometer's) is never left out.
+  EXPECT_EQ(match_tables(measured, reference).pairs.size(), 1u);
+  for (const char* bad : {"", "failed", "ok,maybe"}) {
+    EXPECT_THROW(parse_included_verdicts(bad, "--include"), UsageError) << bad;
+  }
+}
+
 TEST(AngleTable, DuplicatesAreErrorsNamingBothLines) {
   const AngleTable dup = parse("subject,finger,joint,angle_deg\ns1,index,PIP,1\ns1,Index,pip,2\n");
   const AngleTable other = parse("subject,finger,joint,angle_deg\ns1,index,PIP,1\n");

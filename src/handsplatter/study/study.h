@@ -65,10 +65,11 @@ struct WorkflowConfig {
   std::string manifest = "manifest.csv";  // relative to the output folder
   std::string reference;                  // goniometer CSV, or empty
   std::string estimator = "ba2007";       // repeated-measures limits (stats::parse_estimator)
+  std::string include = "ok";             // verdicts compared (stats::parse_included_verdicts)
   std::vector<std::string> measure_args;
   int threads_per_hand = 0;  // 0: the cores shared among the hands that run at once
 };
-HS_DESCRIBE(WorkflowConfig, handsplatter, manifest, reference, estimator, measure_args,
+HS_DESCRIBE(WorkflowConfig, handsplatter, manifest, reference, estimator, include, measure_args,
             threads_per_hand)
 
 WorkflowConfig read_workflow_config(const std::filesystem::path& path);
