@@ -122,7 +122,7 @@ def svg(curves, path):
         parts.append('<polyline points="%s" fill="none" stroke="%s" stroke-width="2"/>' % (pts, c))
         for l in LEVELS:
             parts.append('<circle cx="%.1f" cy="%.1f" r="3" fill="%s"/>' % (x(l), y(rel[l]), c))
-        parts.append('<text x="%d" y="%d" fill="%s">%s</text>' % (m + 8, m + 14 * k, c, name))
+        parts.append('<text x="%.1f" y="%.1f" text-anchor="end" fill="%s">%s</text>' % (w - m, y(0.3) + 14 * k, c, name))
     parts.append("</svg>")
     open(path, "w").write("\n".join(parts) + "\n")
 

@@ -13,6 +13,7 @@
 #include "handsplatter/stats/agreement_output.h"
 #include "handsplatter/stats/bland_altman_plot.h"
 #include "handsplatter/stats/csv.h"
+#include "handsplatter/stats/interval_coverage.h"
 
 namespace hs {
 
@@ -89,7 +90,26 @@ void agreement_section(std::ostringstream& out, const StudyPage& page) {
     out << "</td><td>" << limits(g.loa.lower, g.loa.upper) << "</td><td>"
         << number(g.accuracy.mae) << "</td><td>" << number(g.icc.icc2, 3) << "</td></tr>\n";
   }
-  out << "</table>\n<h3>Bland&ndash;Altman plots</h3>\n<div class=\"plots\">\n";
+  out << "</table>\n";
+  if (!report.matching.left_out.empty()) {
+    out << "<p>" << report.matching.left_out.size()
+        << " readings with a value were left out by their verdict (the study compares "
+        << html_escape(page.include) << " readings; <code>handsplatter study --include ok,wide</code> "
+           "compares the wide ones too).</p>\n";
+  }
+  const std::vector<stats::CoverageLevel> levels = stats::interval_coverage(report.matching);
+  if (const std::string svg = stats::reliability_svg(levels); !svg.empty()) {
+    const stats::CoverageLevel& l95 = levels.back();
+    const std::span bytes(reinterpret_cast<const std::uint8_t*>(svg.data()), svg.size());
+    out << "<h3>Do the intervals hold the reference?</h3>\n<p>The reference lies inside the 95% "
+           "interval of " << l95.inside << " of " << l95.total << " readings ("
+        << number(100.0 * l95.observed(), 0) << "%). An interval that means what it says holds "
+           "it about as often as its level: the points lie on the dashed line; below it the "
+           "intervals are too narrow, above it too wide.</p>\n<figure><img alt=\"reliability "
+           "diagram\" src=\"data:image/svg+xml;base64," << base64_encode(bytes)
+        << "\"><figcaption>Observed against nominal coverage (50, 80, 90, 95%)</figcaption></figure>\n";
+  }
+  out << "<h3>Bland&ndash;Altman plots</h3>\n<div class=\"plots\">\n";
   auto plot = [&](const stats::GroupResult& g) {
     const std::string svg =
         stats::bland_altman_svg(g, stats::PrintedCi::kExact, report.options.loa);
@@ -181,6 +201,7 @@ StudyPage load_study_page(const fs::path& out_dir) {
     options.groupings = {stats::Grouping::kFinger, stats::Grouping::kJoint,
                          stats::Grouping::kFingerJoint};
     options.repeated = stats::parse_estimator(config.estimator);
+    page.include = config.include;
     stats::Matching matching =
         stats::match_tables(stats::read_angle_table(config.reference), page.angles,
                             stats::parse_included_verdicts(config.include, "workflow.json include"));

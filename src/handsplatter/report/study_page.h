@@ -34,6 +34,7 @@ struct StudyPage {
   std::vector<study::HandOutcome> outcomes;  // one per hand, same order
   stats::AngleTable angles;                  // the cohort's, default method
   std::string reference;                     // its file name; empty without one
+  std::string include = "ok";                // the verdicts compared with it
   std::optional<stats::AgreementReport> agreement;
   std::vector<SweepRow> sweep;
 };

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "handsplatter/core/file_util.h"
+#include "handsplatter/stats/interval_coverage.h"
 
 namespace hs::stats {
 
@@ -170,6 +171,14 @@ std::string format_agreement_table(const AgreementReport& report, PrintedCi ci) 
     }
     if (rows.size() > kListed) out << "  ... and " << rows.size() - kListed << " more\n";
   };
+  const std::vector<CoverageLevel> levels = interval_coverage(m);
+  if (levels.back().total > 0) {
+    out << "\nIntervals (the measured table's ci95_low, ci95_high): the reference inside the central";
+    for (const CoverageLevel& l : levels) {
+      out << " " << std::lround(100 * l.nominal) << "%: " << l.inside << " of " << l.total << " ("
+          << std::lround(100 * l.observed()) << "%)" << (l.nominal < 0.95 ? "," : "\n");
+    }
+  }
   list("Excluded (empty angle_deg)", m.excluded);
   if (!m.left_out.empty()) {
     out << "\n" << m.left_out.size() << " readings with a value left out by their verdict "

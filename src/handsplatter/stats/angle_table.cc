@@ -41,6 +41,7 @@ struct Columns {
   int joint = -1;
   int angle = -1;
   int qc = -1;
+  int low = -1, high = -1;
 };
 
 Columns find_columns(const CsvRecord& header, const std::string& source) {
@@ -50,7 +51,9 @@ Columns find_columns(const CsvRecord& header, const std::string& source) {
                                         {"finger", &c.finger},
                                         {"joint", &c.joint},
                                         {"angle_deg", &c.angle},
-                                        {"qc", &c.qc}};
+                                        {"qc", &c.qc},
+                                        {"ci95_low", &c.low},
+                                        {"ci95_high", &c.high}};
   for (std::size_t i = 0; i < header.fields.size(); ++i) {
     auto it = wanted.find(lower(trim(header.fields[i])));
     if (it == wanted.end()) continue;
@@ -70,8 +73,8 @@ Columns find_columns(const CsvRecord& header, const std::string& source) {
   return c;
 }
 
-std::optional<double> parse_angle(const std::string& raw, const std::string& source,
-                                  std::uint64_t line) {
+std::optional<double> parse_angle(const std::string& raw, const std::string& column,
+                                  const std::string& source, std::uint64_t line) {
   const std::string text = trim(raw);
   if (text.empty() || lower(text) == "na") return std::nullopt;
   double value = 0.0;
@@ -80,11 +83,11 @@ std::optional<double> parse_angle(const std::string& raw, const std::string& sou
   if (*begin == '+') ++begin;  // from_chars refuses a leading plus; spreadsheets write one
   const auto [ptr, ec] = std::from_chars(begin, end, value);
   if (ec != std::errc() || ptr != end || !std::isfinite(value)) {
-    throw Error("angle_deg '" + text + "' is not a number (leave it empty to exclude the row)",
+    throw Error(column + " '" + text + "' is not a number (leave it empty to exclude the row)",
                 at_line(source, line));
   }
   if (!(std::abs(value) <= kMaxAbsAngle)) {
-    throw Error("angle_deg " + text + " is outside [-360, 360] degrees", at_line(source, line));
+    throw Error(column + " " + text + " is outside [-360, 360] degrees", at_line(source, line));
   }
   return value;
 }
@@ -130,8 +133,17 @@ AngleTable read_angle_table(std::istream& in, const std::string& source) {
     if (table.has_hand && row.key.hand.empty()) {
       throw Error("empty hand (the table has a hand column)", at_line(source, record.line));
     }
-    row.angle_deg = parse_angle(record.fields[columns.angle], source, record.line);
+    row.angle_deg = parse_angle(record.fields[columns.angle], "angle_deg", source, record.line);
     if (columns.qc >= 0) row.qc = lower(trim(record.fields[columns.qc]));
+    if (columns.low >= 0 && columns.high >= 0) {
+      row.ci95_low = parse_angle(record.fields[columns.low], "ci95_low", source, record.line);
+      row.ci95_high = parse_angle(record.fields[columns.high], "ci95_high", source, record.line);
+      if (row.ci95_low.has_value() != row.ci95_high.has_value() ||
+          (row.ci95_low && *row.ci95_low > *row.ci95_high)) {
+        throw Error("ci95_low and ci95_high are not an interval (both or neither, low <= high)",
+                    at_line(source, record.line));
+      }
+    }
     table.rows.push_back(std::move(row));
   }
   return table;
@@ -192,7 +204,8 @@ Matching match_tables(const AngleTable& reference, const AngleTable& measured,
     if (ref.angle_deg && !ref_in) m.left_out.push_back({Side::kReference, ref});
     if (meas.angle_deg && !meas_in) m.left_out.push_back({Side::kMeasured, meas});
     if (ref.angle_deg && meas.angle_deg && ref_in && meas_in) {
-      m.pairs.push_back({key, *ref.angle_deg, *meas.angle_deg, ref.line, meas.line});
+      m.pairs.push_back({key, *ref.angle_deg, *meas.angle_deg, ref.line, meas.line, meas.ci95_low,
+                         meas.ci95_high});
     }
   }
   for (const AngleRow& meas : measured.rows) {

@@ -8,6 +8,7 @@
 // Rows whose cells are all empty (",,,," from a spreadsheet) are skipped. An optional `qc` column
 // holds HandSplatter's verdict of each reading (ok, wide, failed; angles.csv since format 3):
 // matching pairs only the verdicts asked for (default ok) and returns the others as left out.
+// Optional ci95_low and ci95_high columns (numbers, or empty) give a reading's 95% interval.
 // Anything else is an hs::Error with "file line N": a missing column, a short row, a bad number.
 //
 //   AngleTable ref = read_angle_table("goniometer.csv");
@@ -42,6 +43,7 @@ struct AngleRow {
   AngleKey key;
   std::optional<double> angle_deg;  // nullopt: excluded
   std::string qc;                   // the qc column, lower case; empty without one
+  std::optional<double> ci95_low, ci95_high;  // the ci95_low / ci95_high columns, when given
   std::uint64_t line = 0;
 };
 
@@ -60,6 +62,7 @@ struct MatchedPair {
   double measured = 0.0;
   std::uint64_t reference_line = 0;
   std::uint64_t measured_line = 0;
+  std::optional<double> measured_low, measured_high;  // the measured row's 95% interval
 
   double difference() const { return measured - reference; }
   double mean() const { return (measured + reference) / 2.0; }
