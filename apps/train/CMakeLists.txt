@@ -1,0 +1,4 @@
+# The landmark network's training tools (issue 34), apart from handsplatter: it links none of them.
+add_executable(landmark_crops landmark_crops.cc)
+target_link_libraries(landmark_crops PRIVATE hs::train CLI11::CLI11)
+set_target_properties(landmark_crops PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/tools)
