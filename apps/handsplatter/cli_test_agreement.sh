@@ -71,4 +71,26 @@ check "agreement: unknown --ci is a usage error" 2 "$bin" agreement \
   --reference "$agreement_dir/ref.csv" --measured "$agreement_dir/meas.csv" --ci bootstrap
 check "agreement: --agreement outside (0,1) is a usage error" 2 "$bin" agreement \
   --reference "$agreement_dir/ref.csv" --measured "$agreement_dir/meas.csv" --agreement 1.5
+# Verdicts: a measured table with qc; wide readings are left out unless --include ok,wide, and a
+# table of only wide readings is an answer that says so (a study goes on), not a failure.
+awk -F, 'NR == 1 { print $0 ",ci95_low,ci95_high,qc"; next }
+         { v = $5 + 2; print $0 "," v - 5 "," v + 5 "," (NR % 2 ? "wide" : "ok") }' \
+  "$agreement_dir/ref.csv" >"$agreement_dir/verdicts.csv"
+check "agreement: wide readings left out" 0 "$bin" agreement --reference "$agreement_dir/ref.csv" \
+  --measured "$agreement_dir/verdicts.csv"
+grep -q "^all  *18 " /tmp/hs_cli_out.$$ || { echo "FAIL: agreement should pair the 18 ok rows"; cat /tmp/hs_cli_out.$$; fail=1; }
+grep -q "^18 readings with a value left out by their verdict" /tmp/hs_cli_out.$$ ||
+  { echo "FAIL: left-out readings not counted"; fail=1; }
+grep -q "95%: 18 of 18 (100%)" /tmp/hs_cli_out.$$ || { echo "FAIL: interval coverage line"; cat /tmp/hs_cli_out.$$; fail=1; }
+check "agreement: --include ok,wide" 0 "$bin" agreement --reference "$agreement_dir/ref.csv" \
+  --measured "$agreement_dir/verdicts.csv" --include ok,wide
+grep -q "^all  *36 " /tmp/hs_cli_out.$$ || { echo "FAIL: --include ok,wide should pair all 36"; fail=1; }
+awk -F, 'NR == 1 { print; next } { sub(/,ok$/, ",wide"); print }' "$agreement_dir/verdicts.csv" >"$agreement_dir/wide.csv"
+check "agreement: only wide readings" 0 "$bin" agreement --reference "$agreement_dir/ref.csv" \
+  --measured "$agreement_dir/wide.csv" --json "$agreement_dir/out/wide.json" --csv "$agreement_dir/out/wide.csv"
+grep -q "^no pair to compare: every reading .* (36 left out); --include ok,wide" /tmp/hs_cli_out.$$ ||
+  { echo "FAIL: only-wide message"; cat /tmp/hs_cli_out.$$; fail=1; }
+grep -q '"left_out": 36' "$agreement_dir/out/wide.json" || { echo "FAIL: only-wide JSON"; fail=1; }
+check "agreement: --include failed is a usage error" 2 "$bin" agreement --reference "$agreement_dir/ref.csv" \
+  --measured "$agreement_dir/verdicts.csv" --include failed
 rm -rf "$agreement_dir"

@@ -11,6 +11,7 @@
 #include <iostream>
 #include <memory>
 #include <string>
+#include <nlohmann/json.hpp>
 #include <vector>
 
 #include "commands.h"
@@ -122,6 +123,26 @@ void run(const AgreementArgs& args) {
   const stats::AngleTable measured = stats::read_angle_table(args.measured);
   stats::Matching matching = stats::match_tables(
       reference, measured, stats::parse_included_verdicts(args.include, "--include"));
+  if (matching.pairs.empty() && !matching.left_out.empty()) {
+    // Readings there are, none precise enough for what was asked: an answer, not a failure (a
+    // study's workflow goes on), with what to do; the outputs say the same.
+    const std::string why = "no pair to compare: every reading that matches the reference has a "
+                            "verdict outside --include " + args.include + " (" +
+                            std::to_string(matching.left_out.size()) +
+                            " left out); --include ok,wide compares the wide ones";
+    std::cout << why << "\n" << std::flush;
+    log_warning(why);
+    for (const std::filesystem::path& file : {args.csv, args.json}) {
+      if (!file.empty() && file.has_parent_path()) make_folder(file.parent_path());
+    }
+    if (!args.csv.empty()) write_text_atomic(args.csv, "pairs,left_out,include\n0," + std::to_string(matching.left_out.size()) + "," + args.include + "\n");
+    if (!args.json.empty()) {
+      write_text_atomic(args.json, nlohmann::json{{"pairs", 0}, {"left_out", matching.left_out.size()},
+                                                  {"include", args.include}, {"why", why}}.dump(2) + "\n");
+    }
+    if (!args.plot_dir.empty()) make_folder(args.plot_dir);
+    return;
+  }
   if (matching.pairs.empty()) {
     throw Error("no row of the measured table matches a row of the reference table",
                 args.measured.string());

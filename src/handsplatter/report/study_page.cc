@@ -205,6 +205,7 @@ StudyPage load_study_page(const fs::path& out_dir) {
     stats::Matching matching =
         stats::match_tables(stats::read_angle_table(config.reference), page.angles,
                             stats::parse_included_verdicts(config.include, "workflow.json include"));
+    page.left_out = matching.left_out.size();
     if (!matching.pairs.empty()) {
       page.agreement = stats::analyse_agreement(std::move(matching), options);
     }
@@ -247,6 +248,12 @@ std::string study_page_html(const StudyPage& page) {
   }
   if (page.agreement) {
     agreement_section(out, page);
+  } else if (!page.reference.empty() && page.left_out > 0) {
+    out << "<h2>Agreement with the reference</h2>\n<p class=\"failed\">Nothing to compare: all "
+        << page.left_out << " readings that match a joint of " << html_escape(page.reference)
+        << " have a verdict outside " << html_escape(page.include)
+        << " (their intervals are too wide for a clinical decision). <code>handsplatter study "
+           "--include ok,wide</code> compares them as well.</p>\n";
   } else if (!page.reference.empty()) {
     out << "<h2>Agreement with the reference</h2>\n<p class=\"failed\">No joint of "
         << html_escape(page.reference) << " matches a measured joint.</p>\n";

@@ -35,6 +35,7 @@ struct StudyPage {
   stats::AngleTable angles;                  // the cohort's, default method
   std::string reference;                     // its file name; empty without one
   std::string include = "ok";                // the verdicts compared with it
+  std::size_t left_out = 0;                  // readings with a value whose verdict is not included
   std::optional<stats::AgreementReport> agreement;
   std::vector<SweepRow> sweep;
 };

@@ -93,7 +93,11 @@ class StudyWorkflow : public ::testing::Test {
     posix_spawnattr_destroy(&attr);
     return spawned == 0 ? pid : -1;
   }
-  std::vector<std::string> reference() { return {"--reference", (root_ / "ref.csv").string()}; }
+  // Every reading compared, wide ones too: these small captures' intervals are wide, and the
+  // agreement and its plots are what the test looks at.
+  std::vector<std::string> reference() {
+    return {"--reference", (root_ / "ref.csv").string(), "--include", "ok,wide"};
+  }
   std::map<std::string, fs::file_time_type> outcome_times() {
     std::map<std::string, fs::file_time_type> t;
     for (const char* s : {"P1", "P2", "P3", "P4"}) {
@@ -140,6 +144,8 @@ TEST_F(StudyWorkflow, RunsResumesAndRedoesOnlyWhatChanged) {
   EXPECT_NE(page.find("COLMAP needs at least 2 images"), std::string::npos);
   EXPECT_NE(page.find("href=\"hands/P2/left/report.html\""), std::string::npos);
   EXPECT_NE(page.find("estimator <b>ba2007</b>"), std::string::npos);
+  EXPECT_NE(page.find("Do the intervals hold the reference?"), std::string::npos);
+  EXPECT_NE(page.find("reliability diagram"), std::string::npos);
   EXPECT_NE(text("run1.log").find("3 of 4 hands measured"), std::string::npos);
   EXPECT_FALSE(fs::exists(root_ / "study/P1/left/hands"));  // nothing written into the study
 
