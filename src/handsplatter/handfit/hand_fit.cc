@@ -45,13 +45,6 @@ std::string_view verdict_name(Verdict verdict) {
   return "?";
 }
 
-std::optional<Verdict> verdict_from_name(std::string_view name) {
-  for (Verdict v : {Verdict::kOk, Verdict::kWide, Verdict::kFailed}) {
-    if (verdict_name(v) == name) return v;
-  }
-  return std::nullopt;
-}
-
 std::optional<AngleInterval> HandFitResult::interval(JointId joint, AngleDefinition definition) const {
   for (const auto& i : intervals) {
     if (i.joint == joint && i.definition == definition) return i;

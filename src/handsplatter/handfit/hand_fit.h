@@ -94,7 +94,6 @@ HS_DESCRIBE(HandFitOptions, loss_scale_sigmas, estimate_offsets, offset_sigma, l
 // a joint bent past what it can do, ...; the reason beside it).
 enum class Verdict { kOk, kWide, kFailed };
 std::string_view verdict_name(Verdict verdict);  // "ok", "wide", "failed"
-std::optional<Verdict> verdict_from_name(std::string_view name);
 
 struct AngleInterval {
   JointId joint;
