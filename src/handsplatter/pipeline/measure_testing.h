@@ -1,6 +1,6 @@
 // For the measure tests: a measured angles.csv against a capture's truth/angles.csv, the subject
 // and hand ignored (the test names neither), as the mean absolute difference over the joints
-// both have.
+// both have, every reading with a value (ok and wide: an accuracy check, not the verdicts').
 #pragma once
 
 #include <gtest/gtest.h>
@@ -28,7 +28,7 @@ inline AngleAgreement agreement_with_truth(const std::filesystem::path& truth_cs
       row.key.subject = "s";
     }
   }
-  const auto matching = stats::match_tables(truth, measured);
+  const auto matching = stats::match_tables(truth, measured, {"ok", "wide"});
   AngleAgreement a;
   a.joints = matching.pairs.size();
   for (const auto& pair : matching.pairs) a.mae_deg += std::abs(pair.difference());

@@ -70,7 +70,7 @@ TEST(MeasureVideo, SweepToAngles) {
   EXPECT_LT(poses.median_rotation_deg, 1.0);
 
   const auto agreement = testing::agreement_with_truth(sweep() / "truth" / "angles.csv", out / "angles.csv");
-  EXPECT_GE(agreement.joints, 6u);  // the hand fit's, those its intervals pin down
+  EXPECT_GE(agreement.joints, 6u);  // the hand fit's readings with a value
   const double mae = agreement.mae_deg;
   RecordProperty("mae_deg", std::to_string(mae));
   EXPECT_LT(mae, 12.0);
