@@ -8,6 +8,9 @@ with the factor, so the tables' sd_shared_deg / 0.47 is the table's own SD.
     python3 bench/records/2026-12-24/reverse.py     (from the repository root)
 """
 import csv, json, math, os, statistics as st, sys
+
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), '..', '..'))
+from coverage import spearman  # bench/coverage.py
 R='bench/records/2026-12-23/'
 def load(model, d):
     truth={(r['subject'],r['finger'],r['joint']):float(r['angle_deg']) for r in csv.DictReader(open(R+model+'/truth_angles.csv'))}
@@ -26,17 +29,10 @@ def solve(D):
         if cov(D,mid)<0.95: lo=mid
         else: hi=mid
     return hi
-def ranks(v):
-    o=sorted(range(len(v)),key=lambda i:v[i]); r=[0]*len(v)
-    for i,j in enumerate(o): r[j]=i
-    return r
-def spear(a,b):
-    ra,rb=ranks(a),ranks(b); ma,mb=st.mean(ra),st.mean(rb)
-    return sum((x-ma)*(y-mb) for x,y in zip(ra,rb))/math.sqrt(sum((x-ma)**2 for x in ra)*sum((y-mb)**2 for y in rb))
 B=load('makehuman','bench/records/2026-12-24/reverse/makehuman_table_on_makehuman.csv')
 A=load('webxr','bench/records/2026-12-24/reverse/makehuman_table_on_webxr.csv')
 k=solve(B); print('factor fitted on MakeHuman: %.3f (MakeHuman coverage %.3f)'%(k,cov(B,k)))
 w=[3.92*math.hypot(x['v'],k*x['s']) for x in A]
-print('WebXR held out: all %.1f%%, Spearman %.2f, ok %.0f%%, reliability %s'%(100*cov(A,k),spear(w,[abs(x['e']) for x in A]),100*sum(v<=15 for v in w)/len(w),' '.join('%.0f%%'%(100*cov(A,k,z)) for z in (0.6745,1.2816,1.6449,1.96))))
+print('WebXR held out: all %.1f%%, Spearman %.2f, ok %.0f%%, reliability %s'%(100*cov(A,k),spearman(w,[abs(x['e']) for x in A]),100*sum(v<=15 for v in w)/len(w),' '.join('%.0f%%'%(100*cov(A,k,z)) for z in (0.6745,1.2816,1.6449,1.96))))
 for p in sorted(set(x['pose'] for x in A)):
     d=[x for x in A if x['pose']==p]; print('| %s | %d | %.0f%% | %.0f |'%(p,len(d),100*cov(d,k),st.median(3.92*math.hypot(x['v'],k*x['s']) for x in d)))

@@ -387,9 +387,7 @@ Eigen::VectorXd shared_error_variance(const HandLandmarks3& joints, const Eigen:
   const double palm = (joints[9] - joints[0]).norm();
   Eigen::VectorXd variance = Eigen::VectorXd::Zero(angles.size());
   for (int l = 0; l < 21; ++l) {
-    const double finger_curl = l == 0 ? *std::max_element(curl.begin(), curl.end())
-                                      : curl[(l - 1) / 4];
-    const double sd = shared_error_share(l, finger_curl) * palm;
+    const double sd = shared_error_share(l, curl) * palm;
     const double h = 1e-4 * palm;
     for (int axis = 0; axis < 3; ++axis) {
       HandLandmarks3 plus = joints, minus = joints;

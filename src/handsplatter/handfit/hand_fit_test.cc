@@ -176,9 +176,8 @@ Observations project_with_shared_offsets(const std::vector<PosedCamera>& views,
   std::normal_distribution<double> unit(0, 1), noise(0, noise_px);
   auto landmarks = predicted_landmarks(truth, Handedness::kRight);
   for (int l = 0; l < 21; ++l) {
-    const double finger_curl = l == 0 ? *std::max_element(curl.begin(), curl.end()) : curl[(l - 1) / 4];
-    const double sd = shared_error_share(l, finger_curl) * palm;
-    landmarks[l] += sd * Eigen::Vector3d(unit(rng), unit(rng), unit(rng));
+    const double sd = shared_error_share(l, curl) * palm;
+    landmarks[l] += sd * Eigen::Vector3d{unit(rng), unit(rng), unit(rng)};
   }
   Observations out;
   for (int v = 0; v < static_cast<int>(views.size()); ++v) {

@@ -1,5 +1,6 @@
 #include "handsplatter/handfit/shared_error.h"
 
+#include <algorithm>
 #include <array>
 #include <cassert>
 
@@ -31,8 +32,11 @@ constexpr double kIndependenceScale = 0.47;
 
 }  // namespace
 
-double shared_error_share(int landmark, double finger_curl_deg) {
+double shared_error_share(int landmark, const std::array<double, 5>& finger_curls_deg) {
   assert(landmark >= 0 && landmark < 21);
+  const double finger_curl_deg = landmark == 0
+                                     ? *std::max_element(finger_curls_deg.begin(), finger_curls_deg.end())
+                                     : finger_curls_deg[(landmark - 1) / 4];
   const int kind = landmark <= 4 ? landmark : 5 + (landmark - 5) % 4;
   const int curl = (finger_curl_deg >= kCurlEdgesDeg[0]) + (finger_curl_deg >= kCurlEdgesDeg[1]);
   return kIndependenceScale * kShare[kind][curl];

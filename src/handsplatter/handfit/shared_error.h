@@ -15,15 +15,17 @@
 // reported on MakeHuman's hand, which took no part (BENCHMARKS.md, "Intervals that cover").
 #pragma once
 
+#include <array>
+
 namespace hs::handfit {
 
 // Curl classes: the finger's summed flexion (MCP + PIP + DIP; thumb MCP + IP) in degrees below
 // 60, from 60 to 150, and from 150 (a fist).
 constexpr double kCurlEdgesDeg[2] = {60, 150};
 
-// Landmark `landmark` (MediaPipe's order, 0-20) of a finger curled `finger_curl_deg`: the SD of
-// each component of its shared error, as a share of the palm length. The wrist takes the
-// hand's most curled finger.
-double shared_error_share(int landmark, double finger_curl_deg);
+// Landmark `landmark` (MediaPipe's order, 0-20) of a hand whose fingers (thumb..small) are
+// curled `finger_curls_deg`: the SD of each component of its shared error, as a share of the
+// palm length. A landmark takes its finger's curl, the wrist the hand's most curled finger's.
+double shared_error_share(int landmark, const std::array<double, 5>& finger_curls_deg);
 
 }  // namespace hs::handfit

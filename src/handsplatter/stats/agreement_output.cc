@@ -162,12 +162,13 @@ std::string format_agreement_table(const AgreementReport& report, PrintedCi ci) 
       << err.str();
 
   constexpr std::size_t kListed = 20;
-  auto list = [&](const char* title, const std::vector<UnpairedRow>& rows) {
+  // `with_verdict`: each row's qc beside it (why it was left out).
+  auto list = [&](const std::string& title, const std::vector<UnpairedRow>& rows, bool with_verdict) {
     if (rows.empty()) return;
     out << "\n" << title << ":\n";
     for (std::size_t i = 0; i < rows.size() && i < kListed; ++i) {
       out << "  " << side_name(rows[i].side) << " line " << rows[i].row.line << ": "
-          << rows[i].row.key.to_string() << "\n";
+          << rows[i].row.key.to_string() << (with_verdict ? " (" + rows[i].row.qc + ")" : "") << "\n";
     }
     if (rows.size() > kListed) out << "  ... and " << rows.size() - kListed << " more\n";
   };
@@ -179,18 +180,12 @@ std::string format_agreement_table(const AgreementReport& report, PrintedCi ci) 
           << std::lround(100 * l.observed()) << "%)" << (l.nominal < 0.95 ? "," : "\n");
     }
   }
-  list("Excluded (empty angle_deg)", m.excluded);
-  if (!m.left_out.empty()) {
-    out << "\n" << m.left_out.size() << " readings with a value left out by their verdict "
-        << "(the qc column; --include chooses which verdicts count):\n";
-    for (std::size_t i = 0; i < m.left_out.size() && i < kListed; ++i) {
-      const UnpairedRow& r = m.left_out[i];
-      out << "  " << side_name(r.side) << " line " << r.row.line << ": " << r.row.key.to_string()
-          << " (" << r.row.qc << ")\n";
-    }
-    if (m.left_out.size() > kListed) out << "  ... and " << m.left_out.size() - kListed << " more\n";
-  }
-  list("Without a partner in the other table", m.unmatched);
+  list("Excluded (empty angle_deg)", m.excluded, false);
+  list(std::to_string(m.left_out.size()) +
+           " readings with a value left out by their verdict (the qc column; --include chooses "
+           "which verdicts count)",
+       m.left_out, true);
+  list("Without a partner in the other table", m.unmatched, false);
   return out.str();
 }
 

@@ -70,17 +70,13 @@ std::vector<LandmarkCrop> capture_crops(const std::filesystem::path& capture,
       crop.roi = copy == 0 ? detected : jitter_roi(detected, options, rng);
       hands::crop_to_tensor(rgb, crop.roi, options.size, options.size,
                             hands::BorderMode::kReplicate, tensor);
-      crop.rgb = cv::Mat(options.size, options.size, CV_8UC3);
-      for (int i = 0; i < options.size * options.size * 3; ++i) {
-        crop.rgb.data[i] = static_cast<std::uint8_t>(std::lround(std::clamp(tensor[i], 0.f, 1.f) * 255));
-      }
+      hands::tensor_image(tensor, options.size, options.size).convertTo(crop.rgb, CV_8UC3, 255.0);
       for (int l = 0; l < 21; ++l) {
         if (!view.pixels[l]) continue;
         crop.known[l] = true;
         crop.xy[l] = image_to_crop(crop.roi, options.size, *view.pixels[l]);
-        const Eigen::Vector2d& p = *view.pixels[l];
-        const bool in_image = p.x() >= 0 && p.y() >= 0 && p.x() <= rgb.cols && p.y() <= rgb.rows;
-        crop.visible[l] = in_image && !view.occluded[l];
+        // The truth's occlusion already holds a point outside the image (synth/capture.h).
+        crop.visible[l] = !view.occluded[l];
       }
       crops.push_back(std::move(crop));
     }
