@@ -66,6 +66,12 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# `handsplatter serve` (src/handsplatter/server): Debian's SQLite, libsodium and cpp-httplib,
+# which ship pkg-config files rather than CMake packages.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(HsSqlite REQUIRED IMPORTED_TARGET sqlite3)
+pkg_check_modules(HsSodium REQUIRED IMPORTED_TARGET libsodium)
+pkg_check_modules(HsHttplib REQUIRED IMPORTED_TARGET cpp-httplib)
 if(HS_BUILD_FINETUNE AND NOT HS_FUZZ_BUILD AND NOT HS_TSAN_BUILD)
   find_package(Torch QUIET)
   if(NOT Torch_FOUND)

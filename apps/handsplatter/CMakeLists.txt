@@ -1,5 +1,5 @@
-add_executable(handsplatter main.cc flags.cc cmd_demo.cc cmd_measure.cc cmd_sweep.cc measure_options.cc cmd_landmarks.cc cmd_agreement.cc cmd_synth.cc cmd_inspect.cc cmd_splat.cc cmd_model_dump.cc cmd_study.cc)
-target_link_libraries(handsplatter PRIVATE hs::pipeline hs::core hs::io hs::hands hs::stats hs::synth hs::splat hs::sfm hs::study hs::report CLI11::CLI11)
+add_executable(handsplatter main.cc flags.cc cmd_demo.cc cmd_measure.cc cmd_sweep.cc measure_options.cc cmd_landmarks.cc cmd_agreement.cc cmd_synth.cc cmd_inspect.cc cmd_splat.cc cmd_model_dump.cc cmd_study.cc cmd_serve.cc)
+target_link_libraries(handsplatter PRIVATE hs::pipeline hs::core hs::io hs::hands hs::stats hs::synth hs::splat hs::sfm hs::study hs::report hs::server CLI11::CLI11)
 target_compile_definitions(handsplatter PRIVATE HS_VERSION="${PROJECT_VERSION}" HS_TARGET_ISA="${HS_TARGET_ISA}"
   HS_WORKFLOW_DIR="${CMAKE_SOURCE_DIR}/workflow")
 # The binary sits at build/handsplatter, where README.md says.

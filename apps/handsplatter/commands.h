@@ -17,5 +17,6 @@ void register_synth(CLI::App& app);  // synth and synth-cohort
 void register_inspect(CLI::App& app);
 void register_splat(CLI::App& app);  // splat train, render, eval
 void register_model_dump(CLI::App& app);
+void register_serve(CLI::App& app);
 
 }  // namespace hs::cli

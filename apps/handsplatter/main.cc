@@ -56,6 +56,7 @@ int main(int argc, char** argv) {
   hs::cli::register_inspect(app);
   hs::cli::register_splat(app);
   hs::cli::register_model_dump(app);
+  hs::cli::register_serve(app);
 
   try {
     app.parse(argc, argv);

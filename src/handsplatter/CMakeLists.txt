@@ -1,5 +1,5 @@
 # Layers, bottom up (docs/ARCHITECTURE.md): a module may link only the ones listed before it.
-foreach(module core io stats goniometry nn hands splat synth video study segment sfm reconstruct handfit report pipeline train finetune)
+foreach(module core io stats goniometry nn hands splat synth video study segment sfm reconstruct handfit report pipeline train finetune server)
   if(HS_ONLY_MODULES AND NOT module IN_LIST HS_ONLY_MODULES)
     continue()
   endif()

@@ -30,15 +30,11 @@ std::filesystem::path asset_dir() {
   return HS_DEFAULT_ASSET_DIR;
 }
 
-std::string sha256_hex(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw Error("cannot read the file", path.string());
-  const std::string bytes(std::istreambuf_iterator<char>(in), {});
-  if (in.bad()) throw Error("cannot read the file", path.string());
+std::string sha256_hex_of_bytes(std::string_view bytes) {
   unsigned char digest[EVP_MAX_MD_SIZE];
   unsigned int length = 0;
   if (EVP_Digest(bytes.data(), bytes.size(), digest, &length, EVP_sha256(), nullptr) != 1) {
-    throw Error("OpenSSL could not compute a sha256", path.string());
+    throw Error("OpenSSL could not compute a sha256", "sha256");
   }
   static const char kHex[] = "0123456789abcdef";
   std::string hex;
@@ -47,6 +43,14 @@ std::string sha256_hex(const std::filesystem::path& path) {
     hex += kHex[digest[i] & 15];
   }
   return hex;
+}
+
+std::string sha256_hex(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw Error("cannot read the file", path.string());
+  const std::string bytes(std::istreambuf_iterator<char>(in), {});
+  if (in.bad()) throw Error("cannot read the file", path.string());
+  return sha256_hex_of_bytes(bytes);
 }
 
 std::filesystem::path asset_path(std::string_view name) {

@@ -17,5 +17,6 @@ std::filesystem::path asset_dir();
 std::filesystem::path asset_path(std::string_view name);
 // The file's sha256 as 64 lower-case hex digits.
 std::string sha256_hex(const std::filesystem::path& path);
+std::string sha256_hex_of_bytes(std::string_view bytes);
 
 }  // namespace hs
