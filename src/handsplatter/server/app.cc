@@ -228,6 +228,7 @@ void redirect(App::Context& c, const std::string& to) {
 
 void App::handle(const httplib::Request& request, httplib::Response& response) {
   Context c{request, response, std::nullopt, {}, false};
+  response.status = 200;
   security_headers(response);
   try {
     route(c);
