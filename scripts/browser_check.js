@@ -12,9 +12,9 @@
 // Prints one JSON line (errors, page size, canvas pixels drawn and changed); exit 0 when every
 // check passed, 1 otherwise, 2 on a usage error. $CHROMIUM names the browser (default chromium).
 'use strict';
-const { spawn } = require('child_process');
 const fs = require('fs');
 const path = require('path');
+const { launch, sleep } = require('./cdp');
 
 const args = process.argv.slice(2);
 const expect3d = args.includes('--expect-3d');
@@ -28,78 +28,18 @@ if (!fs.existsSync(page)) {
   process.exit(2);
 }
 fs.mkdirSync(outDir, { recursive: true });
-
-const browser = spawn(process.env.CHROMIUM || 'chromium', [
-  '--headless=new', '--no-sandbox', '--remote-debugging-pipe', '--no-first-run',
-  '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--allow-file-access-from-files',
-  '--window-size=1280,1000', 'about:blank',
-], { stdio: ['ignore', 'ignore', 'ignore', 'pipe', 'pipe'] });
-const toBrowser = browser.stdio[3];
-const fromBrowser = browser.stdio[4];
-
-let nextId = 1;
-const pending = new Map();
-const listeners = [];
-let buffer = Buffer.alloc(0);
-fromBrowser.on('data', (chunk) => {
-  buffer = Buffer.concat([buffer, chunk]);
-  for (let end = buffer.indexOf(0); end >= 0; end = buffer.indexOf(0)) {
-    const message = JSON.parse(buffer.subarray(0, end).toString('utf8'));
-    buffer = buffer.subarray(end + 1);
-    if (message.id && pending.has(message.id)) {
-      const { resolve, reject } = pending.get(message.id);
-      pending.delete(message.id);
-      if (message.error) reject(new Error(JSON.stringify(message.error)));
-      else resolve(message.result);
-    } else if (message.method) {
-      listeners.forEach((l) => l(message));
-    }
-  }
-});
-function send(method, params = {}, sessionId) {
-  const id = nextId++;
-  const message = { id, method, params };
-  if (sessionId) message.sessionId = sessionId;
-  toBrowser.write(JSON.stringify(message) + '\0');
-  return new Promise((resolve, reject) => pending.set(id, { resolve, reject }));
-}
-const sleep = (ms) => new Promise((r) => setTimeout(r, ms));
+const browser = launch();
 
 async function main() {
-  const { targetId } = await send('Target.createTarget', { url: 'about:blank' });
-  const { sessionId } = await send('Target.attachToTarget', { targetId, flatten: true });
-  const s = (method, params) => send(method, params, sessionId);
-  const errors = [];
-  let loaded = false;
-  listeners.push((m) => {
-    if (m.sessionId !== sessionId) return;
-    if (m.method === 'Runtime.exceptionThrown') {
-      errors.push('exception: ' + (m.params.exceptionDetails.exception?.description || m.params.exceptionDetails.text));
-    } else if (m.method === 'Runtime.consoleAPICalled' && m.params.type === 'error') {
-      errors.push('console.error: ' + m.params.args.map((a) => a.value ?? a.description).join(' '));
-    } else if (m.method === 'Log.entryAdded' && m.params.entry.level === 'error') {
-      errors.push('log: ' + m.params.entry.text);
-    } else if (m.method === 'Page.loadEventFired') {
-      loaded = true;
-    }
-  });
-  await s('Runtime.enable');
-  await s('Log.enable');
-  await s('Page.enable');
-  await s('Emulation.setDeviceMetricsOverride', { width: 1280, height: 1000, deviceScaleFactor: 1, mobile: false });
+  const tab = await browser.newPage();
+  const errors = tab.errors;
   const started = Date.now();
-  await s('Page.navigate', { url: 'file://' + path.resolve(page) });
-  while (!loaded && Date.now() - started < 20000) await sleep(50);
+  const loaded = await tab.navigate('file://' + path.resolve(page));
   const loadMs = Date.now() - started;
   await sleep(500);
-  const evaluate = async (expression) =>
-    (await s('Runtime.evaluate', { expression, returnByValue: true, awaitPromise: true })).result.value;
-  const shot = async (file, clip) => {
-    const params = { format: 'png', captureBeyondViewport: !clip };
-    if (clip) params.clip = { ...clip, scale: 1 };
-    const { data } = await s('Page.captureScreenshot', params);
-    fs.writeFileSync(path.join(outDir, file), Buffer.from(data, 'base64'));
-  };
+  const s = tab.s;
+  const evaluate = tab.evaluate;
+  const shot = (file, clip) => tab.shot(path.join(outDir, file), clip);
   const report = { page, bytes: fs.statSync(page).size, load_ms: loadMs, errors };
   if (!loaded) errors.push('the page did not finish loading in 20 s');
   await shot(`${name}.png`);
@@ -184,14 +124,14 @@ async function main() {
   return errors.length === 0;
 }
 
-const timer = setTimeout(() => { console.error('browser_check.js: timed out'); browser.kill('SIGKILL'); process.exit(1); }, 60000);
+const timer = setTimeout(() => { console.error('browser_check.js: timed out'); browser.kill(); process.exit(1); }, 60000);
 main().then((ok) => {
   clearTimeout(timer);
-  browser.kill();
+  browser.close();
   process.exit(ok ? 0 : 1);
 }, (e) => {
   clearTimeout(timer);
   console.error('browser_check.js: ' + e.message);
-  browser.kill();
+  browser.close();
   process.exit(1);
 });

@@ -205,7 +205,7 @@ std::string page(const std::optional<Session>& session, const std::string& title
   }
   return "<!doctype html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
          "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
-         "<title>" + esc(title) + " - HandSplatter</title><link rel=\"stylesheet\" href=\"/style.css\"></head>"
+         "<title>" + esc(title) + " - HandSplatter</title><link rel=\"stylesheet\" href=\"/style.css\"><link rel=\"icon\" href=\"data:,\"></head>"
          "<body><header><a class=\"brand\" href=\"/\">HandSplatter</a>" + nav + "</header><main>" + body +
          "</main><script src=\"/app.js\"></script></body></html>\n";
 }

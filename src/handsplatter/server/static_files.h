@@ -39,11 +39,12 @@ tr.changed td { font-weight: 600; }
 progress { width: 100%; height: 1.2rem; }
 figure { margin: 0 0 1rem; background: #fff; border: 1px solid var(--line); padding: .5rem; }
 figcaption { font-size: .85rem; color: var(--muted); }
+.trends { display: grid; grid-template-columns: repeat(auto-fill, minmax(165px, 1fr)); gap: .25rem; }
 svg.trend { width: 100%; height: auto; }
 svg.trend .frame { fill: #fbfcfd; stroke: var(--line); }
 svg.trend .grid { stroke: var(--line); stroke-dasharray: 2 3; }
-svg.trend .panel { font-size: 12px; font-weight: 600; fill: var(--ink); }
-svg.trend .tick, svg.trend .date { font-size: 9px; fill: var(--muted); text-anchor: end; }
+svg.trend .panel { font-size: 14px; font-weight: 600; fill: var(--ink); }
+svg.trend .tick, svg.trend .date { font-size: 11px; fill: var(--muted); text-anchor: end; }
 svg.trend .date { text-anchor: start; }
 svg.trend .date.end { text-anchor: end; }
 svg.trend .interval { stroke: var(--accent); stroke-width: 2; opacity: .45; }

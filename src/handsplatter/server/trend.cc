@@ -3,7 +3,6 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
-#include <map>
 
 #include "handsplatter/goniometry/hand_model.h"
 #include "handsplatter/report/html.h"
@@ -70,9 +69,8 @@ std::vector<JointChange> change_between(const VisitAngles& before, const VisitAn
 }
 
 std::string trend_svg(const std::vector<VisitAngles>& visits) {
-  // Three joints a row (a finger), one row per finger, the thumb's row with two.
+  // One small plot a joint, laid out by the page (two a row on a phone, five on a desk).
   constexpr int kPanelW = 200, kPanelH = 130, kLeft = 34, kTop = 22, kPlotW = 156, kPlotH = 80;
-  const auto joints = trend_joints();
   double lo = -10, hi = 100;
   for (const VisitAngles& v : visits) {
     for (const VisitAngle& a : v.angles) {
@@ -87,21 +85,16 @@ std::string trend_svg(const std::vector<VisitAngles>& visits) {
   const int n = static_cast<int>(visits.size());
   auto x_of = [&](int i) { return kLeft + (n <= 1 ? kPlotW / 2.0 : kPlotW * i / (n - 1.0)); };
   auto y_of = [&](double deg) { return kTop + kPlotH * (hi - deg) / (hi - lo); };
-  std::map<std::string, int> row_of{{"thumb", 0}, {"index", 1}, {"middle", 2}, {"ring", 3}, {"small", 4}};
-  std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"trend\" viewBox=\"0 0 " +
-                    std::to_string(3 * kPanelW) + " " + std::to_string(5 * kPanelH) +
-                    "\" role=\"img\" aria-label=\"Joint angles at every visit\">\n";
-  std::map<std::string, int> column_in_row;
-  for (const auto& [finger, joint] : joints) {
-    const int row = row_of[finger];
-    const int column = column_in_row[finger]++;
-    svg += "<g transform=\"translate(" + std::to_string(column * kPanelW) + "," + std::to_string(row * kPanelH) + ")\">";
+  std::string out = "<div class=\"trends\">\n";
+  for (const auto& [finger, joint] : trend_joints()) {
+    std::string svg = "<svg xmlns=\"http://www.w3.org/2000/svg\" class=\"trend\" viewBox=\"0 0 " +
+                      std::to_string(kPanelW) + " " + std::to_string(kPanelH) + "\" role=\"img\" aria-label=\"" +
+                      html_escape(finger + " " + joint) + " at every visit\">";
     svg += "<text x=\"" + std::to_string(kLeft) + "\" y=\"14\" class=\"panel\">" + html_escape(finger + " " + joint) +
            "</text>";
     svg += "<rect x=\"" + std::to_string(kLeft) + "\" y=\"" + std::to_string(kTop) + "\" width=\"" +
            std::to_string(kPlotW) + "\" height=\"" + std::to_string(kPlotH) + "\" class=\"frame\"/>";
     for (double tick : {lo, 0.0, hi}) {
-      if (tick < lo || tick > hi) continue;
       svg += "<text x=\"" + std::to_string(kLeft - 4) + "\" y=\"" + number(y_of(tick) + 4) + "\" class=\"tick\">" +
              number(tick, 0) + "</text>";
       svg += "<line x1=\"" + std::to_string(kLeft) + "\" x2=\"" + std::to_string(kLeft + kPlotW) + "\" y1=\"" +
@@ -109,7 +102,8 @@ std::string trend_svg(const std::vector<VisitAngles>& visits) {
     }
     std::string path;
     for (int i = 0; i < n; ++i) {
-      const VisitAngle* a = find(visits[static_cast<std::size_t>(i)], finger, joint);
+      const VisitAngles& v = visits[static_cast<std::size_t>(i)];
+      const VisitAngle* a = find(v, finger, joint);
       const std::string x = number(x_of(i));
       if (a != nullptr && a->ci95_low && a->ci95_high) {
         svg += "<line x1=\"" + x + "\" x2=\"" + x + "\" y1=\"" + number(y_of(*a->ci95_low)) + "\" y2=\"" +
@@ -117,24 +111,22 @@ std::string trend_svg(const std::vector<VisitAngles>& visits) {
       }
       if (a != nullptr && a->angle_deg) {
         svg += "<circle cx=\"" + x + "\" cy=\"" + number(y_of(*a->angle_deg)) + "\" r=\"3.5\" class=\"angle\"><title>" +
-               html_escape(visits[static_cast<std::size_t>(i)].visit.date + ": " + number(*a->angle_deg) + " deg") +
-               "</title></circle>";
+               html_escape(v.visit.date + ": " + number(*a->angle_deg) + " deg") + "</title></circle>";
         path += (path.empty() ? "M" : " L") + x + "," + number(y_of(*a->angle_deg));
       }
     }
     if (!path.empty()) svg += "<path d=\"" + path + "\" class=\"line\"/>";
     if (n > 0) {
-      svg += "<text x=\"" + std::to_string(kLeft) + "\" y=\"" + std::to_string(kTop + kPlotH + 14) + "\" class=\"date\">" +
+      svg += "<text x=\"" + std::to_string(kLeft) + "\" y=\"" + std::to_string(kTop + kPlotH + 16) + "\" class=\"date\">" +
              html_escape(visits.front().visit.date) + "</text>";
     }
     if (n > 1) {
-      svg += "<text x=\"" + std::to_string(kLeft + kPlotW) + "\" y=\"" + std::to_string(kTop + kPlotH + 14) +
+      svg += "<text x=\"" + std::to_string(kLeft + kPlotW) + "\" y=\"" + std::to_string(kTop + kPlotH + 16) +
              "\" class=\"date end\">" + html_escape(visits.back().visit.date) + "</text>";
     }
-    svg += "</g>\n";
+    out += svg + "</svg>\n";
   }
-  svg += "</svg>\n";
-  return svg;
+  return out + "</div>\n";
 }
 
 std::string angles_csv(const std::vector<std::pair<Patient, VisitAngles>>& rows, bool subject_per_visit) {

@@ -32,7 +32,8 @@ std::vector<std::pair<std::string, std::string>> trend_joints();
 
 std::vector<JointChange> change_between(const VisitAngles& before, const VisitAngles& after);
 
-// One SVG of small plots, one per joint, the visits along x by date; every text escaped.
+// A small SVG plot per joint in a <div class="trends"> (the page's grid lays them out: two a
+// row on a phone), the visits along x in date order, one y scale for all; every text escaped.
 std::string trend_svg(const std::vector<VisitAngles>& visits);
 
 // The rows of angles.csv for the visits: subject (the patient's clinic id, or for a study the
