@@ -8,6 +8,11 @@ set_target_properties(handsplatter PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_B
 if(HS_BUILD_TESTS AND NOT HS_FUZZ_BUILD)
   add_test(NAME cli/handsplatter COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/cli_test.sh $<TARGET_FILE:handsplatter>)
   set_tests_properties(cli/handsplatter PROPERTIES TIMEOUT 300)
+  if(NOT HS_TSAN_BUILD)
+    # The web application for real: Chromium through its pages, kill -9 faults (about 2 minutes).
+    add_test(NAME cli/serve COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/serve_test.sh $<TARGET_FILE:handsplatter>)
+    set_tests_properties(cli/serve PROPERTIES TIMEOUT 900 LABELS integration)
+  endif()
   if(NOT HS_NATIVE AND NOT HS_TSAN_BUILD)
     add_test(NAME cli/portable COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/portable_test.sh
       $<TARGET_FILE:handsplatter> ${HS_MARCH} ${CMAKE_CXX_COMPILER})

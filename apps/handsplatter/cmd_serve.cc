@@ -14,6 +14,7 @@
 #include "handsplatter/server/credentials.h"
 #include "handsplatter/server/data_folder.h"
 #include "handsplatter/server/serve.h"
+#include "handsplatter/server/uploads.h"
 
 namespace hs::cli {
 
@@ -27,6 +28,9 @@ struct ServeArgs {
   std::string add_user;
   bool admin = false;
   std::filesystem::path backup;
+  std::int64_t max_file_mb = server::UploadLimits{}.max_file_bytes >> 20;
+  std::int64_t max_video_mb = server::UploadLimits{}.max_video_bytes >> 20;
+  int max_files = server::UploadLimits{}.max_files;
 };
 
 // A password from standard input: asked for twice, unechoed, on a terminal; one line otherwise
@@ -85,6 +89,10 @@ void run_serve(const ServeArgs& a) {
   }
   if (a.workers < 1) throw UsageError("at least one worker", "--workers");
   o.workers = a.workers;
+  if (a.max_file_mb < 1 || a.max_video_mb < 1 || a.max_files < 1) throw UsageError("upload limits must be positive", "--max-file-mb");
+  o.app.uploads.max_file_bytes = a.max_file_mb << 20;
+  o.app.uploads.max_video_bytes = a.max_video_mb << 20;
+  o.app.uploads.max_files = a.max_files;
   o.measure_binary = std::filesystem::read_symlink("/proc/self/exe");
   o.app.data_dir = std::filesystem::absolute(a.data);
   {
@@ -115,6 +123,9 @@ void register_serve(CLI::App& app) {
   cmd->add_option("--tls-key", args->tls_key, "PEM private key for HTTPS")->check(CLI::ExistingFile);
   cmd->add_option("--workers", args->workers, "Measurements run at once (default: a quarter of the cores, at least 1)")
       ->capture_default_str();
+  cmd->add_option("--max-file-mb", args->max_file_mb, "Largest photo accepted, MB")->capture_default_str();
+  cmd->add_option("--max-video-mb", args->max_video_mb, "Largest video accepted, MB")->capture_default_str();
+  cmd->add_option("--max-files", args->max_files, "Most files a visit takes")->capture_default_str();
   cmd->add_option("--add-user", args->add_user,
                   "Add an account and exit (the password is read from standard input); the first account is an "
                   "administrator");

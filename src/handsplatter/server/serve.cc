@@ -50,8 +50,9 @@ void serve(const ServeOptions& options, const std::function<void(int port)>& rea
   const int threads = options.http_threads;
   http->new_task_queue = [threads] { return new httplib::ThreadPool(static_cast<std::size_t>(threads)); };
   const auto limits = options.app.uploads;
-  http->set_payload_max_length(static_cast<std::size_t>(
-      std::min<std::int64_t>(std::int64_t{limits.max_files} * limits.max_file_bytes, std::int64_t{2} << 30)));
+  // The whole request, as received and as unpacked (a gzip-encoded body is refused once its
+  // inflated size passes this, so a small "zip bomb" cannot fill the memory).
+  http->set_payload_max_length(static_cast<std::size_t>(limits.max_request_bytes()));
   http->set_read_timeout(60, 0);
   http->set_write_timeout(60, 0);
   const auto handler = [&app](const httplib::Request& req, httplib::Response& res) { app.handle(req, res); };

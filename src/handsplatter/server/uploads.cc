@@ -53,18 +53,11 @@ std::optional<std::pair<std::int64_t, std::int64_t>> jpeg_size(std::string_view 
 Sniffed sniff_upload(std::string_view b, const std::string& client_name, const UploadLimits& limits) {
   const std::string where = "upload \"" + client_name + "\"";
   if (b.empty()) throw Error("the file is empty", where);
+  const bool jpeg = starts_with(b, "\xFF\xD8\xFF");
+  const bool png = starts_with(b, "\x89PNG\r\n\x1a\n");
   Sniffed s;
-  if (starts_with(b, "\xFF\xD8\xFF")) {
-    s = {"image", ".jpg", {}, {}};
-    const auto size = jpeg_size(b);
-    if (!size) throw Error("a JPEG whose header is cut short or damaged (no frame size before the image data)", where);
-    s.width = size->first;
-    s.height = size->second;
-  } else if (starts_with(b, "\x89PNG\r\n\x1a\n")) {
-    s = {"image", ".png", {}, {}};
-    if (b.size() < 24 || b.substr(12, 4) != "IHDR") throw Error("a PNG whose header is cut short or damaged", where);
-    s.width = big_endian(b, 16, 4);
-    s.height = big_endian(b, 20, 4);
+  if (jpeg || png) {
+    s = {"image", jpeg ? ".jpg" : ".png", {}, {}};
   } else if (b.size() >= 12 && b.substr(4, 4) == "ftyp") {
     const std::string_view brand = b.substr(8, 4);
     if (brand == "heic" || brand == "heix" || brand == "mif1" || brand == "msf1" || brand == "hevc") {
@@ -81,9 +74,19 @@ Sniffed sniff_upload(std::string_view b, const std::string& client_name, const U
   const std::int64_t bytes = static_cast<std::int64_t>(b.size());
   const std::int64_t cap = s.kind == "video" ? limits.max_video_bytes : limits.max_file_bytes;
   if (bytes > cap) {
-    throw Error("the file has " + std::to_string(bytes >> 20) + " MB, more than the " + std::to_string(cap >> 20) +
-                    " MB a " + s.kind + " may have",
+    throw Error("the file has " + std::to_string((bytes + (1 << 19)) >> 20) + " MB, more than the " +
+                    std::to_string(cap >> 20) + " MB a " + s.kind + " may have",
                 where);
+  }
+  if (jpeg) {
+    const auto size = jpeg_size(b);
+    if (!size) throw Error("a JPEG whose header is cut short or damaged (no frame size before the image data)", where);
+    s.width = size->first;
+    s.height = size->second;
+  } else if (png) {
+    if (b.size() < 24 || b.substr(12, 4) != "IHDR") throw Error("a PNG whose header is cut short or damaged", where);
+    s.width = big_endian(b, 16, 4);
+    s.height = big_endian(b, 20, 4);
   }
   if (s.width) {
     if (*s.width <= 0 || *s.height <= 0) throw Error("the image says it has no pixels", where);

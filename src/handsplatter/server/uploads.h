@@ -7,6 +7,7 @@
 // file name is kept only as text.
 #pragma once
 
+#include <algorithm>
 #include <cstdint>
 #include <filesystem>
 #include <optional>
@@ -20,6 +21,11 @@ struct UploadLimits {
   std::int64_t max_video_bytes = 512ll << 20;
   std::int64_t max_pixels = 120'000'000;      // above the largest phone sensors (108 MP)
   int max_files = 60;                          // the method wants 15-30 photos
+
+  // A visit's whole upload: its photos or its video, and the form; at most 2 GiB.
+  std::int64_t max_request_bytes() const {
+    return std::min<std::int64_t>(std::max(max_files * max_file_bytes, max_video_bytes) + (1 << 20), std::int64_t{2} << 30);
+  }
 };
 
 struct Sniffed {
