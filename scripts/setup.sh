@@ -20,7 +20,7 @@ packages=(
   build-essential cmake ninja-build pkg-config ccache git
   libeigen3-dev libopencv-dev libembree-dev libtinygltf-dev libstb-dev nlohmann-json3-dev
   libboost-dev libcli11-dev libgtest-dev libgmock-dev libbenchmark-dev libceres-dev libnanoflann-dev
-  libexiv2-dev libsqlite3-dev libssl-dev libtorch-dev libsodium-dev libcpp-httplib-dev sqlite3
+  libexiv2-dev libsqlite3-dev libssl-dev libtorch-dev libsodium-dev libcpp-httplib-dev sqlite3 openssl
   colmap ffmpeg snakemake imagemagick chromium clang libclang-rt-14-dev qemu-user nodejs npm
 )
 

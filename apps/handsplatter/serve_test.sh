@@ -163,8 +163,19 @@ lost_visits=$((completed - $(db "SELECT COUNT(*) FROM visits WHERE status = 'don
   bad "the first two visits' angles changed"
 files_after=$(check_files)
 [[ $files_after == *" 0" ]] || bad "damaged or missing uploads at the end: $files_after"
+"$bin" serve --data "$data" --listen 127.0.0.1:0 >"$work/second.log" 2>&1 && bad "a second server on the same data folder started"
+grep -q "another .handsplatter serve. is using this data folder" "$work/second.log" || bad "the second server's refusal: $(cat "$work/second.log")"
 # A graceful stop: SIGTERM ends it with status 0.
 kill -TERM "$server_pid"; wait "$server_pid"; rc=$?; server_pid=
 [[ $rc == 0 ]] || bad "SIGTERM: exit $rc"
+# HTTPS: the session cookie is Secure, plain HTTP is not answered.
+openssl req -x509 -newkey rsa:2048 -nodes -keyout "$work/key.pem" -out "$work/cert.pem" -days 2 -subj /CN=localhost 2>/dev/null
+"$bin" serve --data "$data" --listen 127.0.0.1:0 --tls-cert "$work/cert.pem" --tls-key "$work/key.pem" >"$work/tls.log" 2>&1 &
+server_pid=$!
+for _ in $(seq 100); do port=$(sed -n 's|.*listening on https://127.0.0.1:\([0-9]*\)/.*|\1|p' "$work/tls.log"); [[ -n $port ]] && break; sleep 0.1; done
+curl -sk -i -d "user=admin&password=fault+test+password" "https://127.0.0.1:$port/login" | grep -qi "^set-cookie:.*; Secure" ||
+  bad "no Secure session cookie over HTTPS"
+[[ $(curl -s -o /dev/null -w '%{http_code}' "http://127.0.0.1:$port/login") == 000 ]] || bad "plain HTTP was answered on the HTTPS port"
+kill -TERM "$server_pid"; wait "$server_pid"; server_pid=
 echo "{\"faults\": $faults, \"completed_visits_lost\": $lost_visits, \"uploaded_files\": ${files_after% *}, \"files_damaged_or_lost\": ${files_after#* }}"
 exit $fail

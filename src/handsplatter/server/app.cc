@@ -32,6 +32,9 @@ const std::vector<std::string> kPoses = {"extension",   "composite fist", "hook 
 
 std::string esc(std::string_view s) { return html_escape(s); }
 
+// JSON text whatever bytes the values hold (a path or a tool's message need not be UTF-8).
+std::string json_text(const nlohmann::json& j) { return j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace); }
+
 std::string trim(const std::string& s) {
   const auto first = s.find_first_not_of(" \t\r\n");
   if (first == std::string::npos) return {};
@@ -236,7 +239,7 @@ void App::handle(const httplib::Request& request, httplib::Response& response) {
     const std::string message = e.field.empty() ? e.message : e.field + ": " + e.message;
     if (c.data_route) {
       response.status = e.status;
-      response.set_content(nlohmann::json{{"error", message}}.dump(), "application/json");
+      response.set_content(json_text({{"error", message}}), "application/json");
     } else {
       send_page(c, e.status, "Not done", "<h1>Not done</h1><p class=\"error\">" + esc(message) +
                                              "</p><p><a href=\"javascript:history.back()\">Back</a></p>");
@@ -246,14 +249,14 @@ void App::handle(const httplib::Request& request, httplib::Response& response) {
     const std::string message = e.what_part() + (e.where().empty() ? "" : " (" + e.where() + ")");
     if (c.data_route) {
       response.status = 400;
-      response.set_content(nlohmann::json{{"error", message}}.dump(), "application/json");
+      response.set_content(json_text({{"error", message}}), "application/json");
     } else {
       send_page(c, 400, "Not done", "<h1>Not done</h1><p class=\"error\">" + esc(message) + "</p>");
     }
   } catch (const std::exception& e) {
     log_warning(std::string("serve: ") + request.method + " " + request.path + ": " + e.what());
     response.status = 500;
-    response.set_content(nlohmann::json{{"error", "the server could not answer; the log has the details"}}.dump(),
+    response.set_content(json_text({{"error", "the server could not answer; the log has the details"}}),
                          "application/json");
   }
 }
@@ -606,7 +609,7 @@ void App::visit_status(Context& c, std::int64_t id) {
     j["ahead"] = ahead;
     j["wait_s"] = static_cast<int>(remaining);
   }
-  c.res.set_content(j.dump(), "application/json");
+  c.res.set_content(json_text(j), "application/json");
 }
 
 void App::visit_report(Context& c, std::int64_t id) {

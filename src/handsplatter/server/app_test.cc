@@ -271,6 +271,10 @@ TEST_F(AppTest, MalformedPathsAndIdsAreNotFound) {
     const auto res = send("GET", path, admin_token_);
     EXPECT_EQ(res.status, 404) << path;
   }
+  // A path that is not UTF-8 in a JSON answer (the fuzzer's first find: the JSON writer threw).
+  const auto res = send("GET", "/visits/t\x8b\x97y/status", admin_token_);
+  EXPECT_EQ(res.status, 404);
+  EXPECT_NE(res.body.find("no such record"), std::string::npos) << res.body;
   EXPECT_EQ(send("DELETE", "/patients", admin_token_).status, 404);
   EXPECT_EQ(send("GET", "/study.csv", admin_token_).status, 400);
   EXPECT_EQ(send("GET", "/study.csv", admin_token_, {{"visit", "1 OR 1=1"}}).status, 400);

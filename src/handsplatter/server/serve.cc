@@ -7,6 +7,7 @@
 #include <thread>
 
 #include "handsplatter/core/error.h"
+#include "handsplatter/core/file_util.h"
 #include "handsplatter/core/log.h"
 #include "handsplatter/server/data_folder.h"
 #include "handsplatter/server/queue.h"
@@ -30,6 +31,9 @@ void parse_listen(const std::string& text, std::string& host, int& port) {
 void serve(const ServeOptions& options, const std::function<void(int port)>& ready) {
   const std::filesystem::path& data = options.app.data_dir;
   std::filesystem::create_directories(uploads_folder(data));
+  // One server a data folder: a second one's start would put the first's running measurements
+  // back in the queue.
+  const FileLock lock(data / "serve.lock", "another `handsplatter serve` is using this data folder");
   Store store(data);
   const int tidied = tidy_data_folder(store, data);
   if (tidied > 0) log_info("serve: removed " + std::to_string(tidied) + " files an interrupted server left half written");

@@ -28,7 +28,8 @@ struct ServeOptions {
 void parse_listen(const std::string& text, std::string& host, int& port);
 
 // Serves until a SIGINT or SIGTERM; `ready(port)` is called once the socket listens (the port
-// chosen when `port` is 0). hs::Error when the socket cannot be bound or TLS cannot start.
+// chosen when `port` is 0). hs::Error when the socket cannot be bound, TLS cannot start or
+// another server has the data folder (a lock, dropped by the kernel however the holder ends).
 void serve(const ServeOptions& options, const std::function<void(int port)>& ready = {});
 
 }  // namespace hs::server
