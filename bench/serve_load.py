@@ -85,6 +85,7 @@ def main():
     ap.add_argument("--measurements", type=int, default=2)
     ap.add_argument("--think", type=float, default=0)
     ap.add_argument("--json")
+    ap.add_argument("--threads", type=int, help="the server's HTTP threads (serve --http-threads)")
     a = ap.parse_args()
 
     work = tempfile.mkdtemp(prefix="hs_serve_load.")
@@ -93,7 +94,8 @@ def main():
     subprocess.run([a.bin, "serve", "--data", data, "--add-user", "admin"], input=password + "\n", text=True, check=True,
                    stderr=subprocess.DEVNULL)
     log = open(os.path.join(work, "server.log"), "w+")
-    server = subprocess.Popen([a.bin, "serve", "--data", data, "--listen", "127.0.0.1:0", "--workers", str(a.measurements)],
+    server = subprocess.Popen([a.bin, "serve", "--data", data, "--listen", "127.0.0.1:0", "--workers", str(a.measurements)]
+                              + (["--http-threads", str(a.threads)] if a.threads else []),
                               stdout=log, stderr=subprocess.STDOUT)
     port = None
     for _ in range(100):
@@ -129,8 +131,9 @@ def main():
         seeded = [upload("2026-10-01"), upload("2026-11-01")]
         while any(status(v) not in ("done", "failed") for v in seeded):
             time.sleep(1)
-        background = [upload(f"2026-12-{d:02d}") for d in range(1, a.measurements + 1)]
-        while not all(status(v) == "running" for v in background):
+        # Enough visits queued that --measurements of them run the whole time.
+        background = [upload(f"2026-12-{d:02d}") for d in range(1, 6 * a.measurements + 1)]
+        while sum(status(v) == "running" for v in background) < a.measurements:
             time.sleep(0.2)
 
         pages = [("patients", "/"), ("patient", "/patients/1"), ("patient", "/patients/7"), ("visit", f"/visits/{seeded[0]}"),
@@ -167,6 +170,7 @@ def main():
         still = [status(v) for v in background]
         summary = {"clients": a.clients, "seconds": a.seconds, "think_s": a.think, "measurements": a.measurements,
                    "measurements_running_at_end": sum(s == "running" for s in still),
+                   "measurements_finished_meanwhile": sum(s == "done" for s in still),
                    "requests": sum(len(v) for v in latencies.values()), "failures": len(failures),
                    "failure_examples": failures[:5], "ms": {}}
         everything = [x for v in latencies.values() for x in v]

@@ -31,6 +31,7 @@ struct ServeArgs {
   std::int64_t max_file_mb = server::UploadLimits{}.max_file_bytes >> 20;
   std::int64_t max_video_mb = server::UploadLimits{}.max_video_bytes >> 20;
   int max_files = server::UploadLimits{}.max_files;
+  int http_threads = server::ServeOptions{}.http_threads;
 };
 
 // A password from standard input: asked for twice, unechoed, on a terminal; one line otherwise
@@ -89,6 +90,8 @@ void run_serve(const ServeArgs& a) {
   }
   if (a.workers < 1) throw UsageError("at least one worker", "--workers");
   o.workers = a.workers;
+  if (a.http_threads < 1) throw UsageError("at least one thread", "--http-threads");
+  o.http_threads = a.http_threads;
   if (a.max_file_mb < 1 || a.max_video_mb < 1 || a.max_files < 1) throw UsageError("upload limits must be positive", "--max-file-mb");
   o.app.uploads.max_file_bytes = a.max_file_mb << 20;
   o.app.uploads.max_video_bytes = a.max_video_mb << 20;
@@ -122,6 +125,9 @@ void register_serve(CLI::App& app) {
   cmd->add_option("--tls-cert", args->tls_cert, "PEM certificate (chain) for HTTPS")->check(CLI::ExistingFile);
   cmd->add_option("--tls-key", args->tls_key, "PEM private key for HTTPS")->check(CLI::ExistingFile);
   cmd->add_option("--workers", args->workers, "Measurements run at once (default: a quarter of the cores, at least 1)")
+      ->capture_default_str();
+  cmd->add_option("--http-threads", args->http_threads,
+                  "Connections answered at once (each browser keeps one open while it browses)")
       ->capture_default_str();
   cmd->add_option("--max-file-mb", args->max_file_mb, "Largest photo accepted, MB")->capture_default_str();
   cmd->add_option("--max-video-mb", args->max_video_mb, "Largest video accepted, MB")->capture_default_str();

@@ -19,7 +19,7 @@ struct ServeOptions {
   int port = 8080;
   std::optional<std::filesystem::path> tls_cert, tls_key;  // both or neither
   int workers = 1;
-  int http_threads = 8;
+  int http_threads = 64;  // a connection a thread: each browser keeps one open while it browses
   std::filesystem::path measure_binary;
   AppOptions app;
 };
