@@ -5,7 +5,8 @@
 # writes, each followed by a restart that must find every completed visit and every byte of every
 # uploaded file (sha256, their names), finish the interrupted measurement and keep the database
 # whole; a backup taken while it runs; the gzip bomb and the oversized upload refused over the
-# socket. Prints the fault counts as one JSON line.
+# socket; a sweep video's visit; a second server on the same data refused; HTTPS. Prints the
+# fault counts as one JSON line.
 #
 #   serve_test.sh BIN [OUT]      OUT keeps the screenshots (default: a temporary folder)
 set -u
@@ -163,6 +164,15 @@ lost_visits=$((completed - $(db "SELECT COUNT(*) FROM visits WHERE status = 'don
   bad "the first two visits' angles changed"
 files_after=$(check_files)
 [[ $files_after == *" 0" ]] || bad "damaged or missing uploads at the end: $files_after"
+# A sweep video instead of photos: stored as one .mp4 by its content, measured from its frames.
+"$bin" -q synth --out "$work/vid" --size 480x360 --seed 5 --video sweep.mp4 --video-seconds 6 --video-fps 10 >/dev/null ||
+  bad "synth --video"
+visit=$(curl -s -o /dev/null -w '%{redirect_url}' -b "$work/jar" -F csrf="$csrf" -F date=2026-12-22 -F side=left -F pose=rest \
+  -F "photos=@$work/vid/sweep.mp4;filename=IMG_0001.MOV" "$base/patients/1/visits" | sed 's|.*/visits/||')
+[[ $(db "SELECT kind || stored_name FROM uploads WHERE visit_id = '$visit'") == video*.mp4 ]] || bad "the video was not stored as a video"
+result=$(wait_done "$visit" 240)
+[[ $result == done && $(db "SELECT COUNT(*) FROM angles WHERE visit_id = '$visit'") == 14 ]] ||
+  bad "the video visit ended $result: $(db "SELECT error FROM visits WHERE id = '$visit'")"
 "$bin" serve --data "$data" --listen 127.0.0.1:0 >"$work/second.log" 2>&1 && bad "a second server on the same data folder started"
 grep -q "another .handsplatter serve. is using this data folder" "$work/second.log" || bad "the second server's refusal: $(cat "$work/second.log")"
 # A graceful stop: SIGTERM ends it with status 0.

@@ -201,7 +201,7 @@ void security_headers(httplib::Response& res) {
 std::string page(const std::optional<Session>& session, const std::string& title, const std::string& body) {
   std::string nav;
   if (session) {
-    nav = "<nav><a href=\"/\">Patients</a>";
+    nav = "<nav><a href=\"/\">Patients</a><a href=\"/account\">Account</a>";
     if (session->user.admin) nav += "<a href=\"/users\">Users</a><a href=\"/audit\">Audit log</a>";
     nav += "<form method=\"post\" action=\"/logout\" class=\"inline\"><input type=\"hidden\" name=\"csrf\" value=\"" +
            esc(session->csrf) + "\"><button type=\"submit\">Sign out " + esc(session->user.name) + "</button></form></nav>";
@@ -328,10 +328,14 @@ void App::route(Context& c) {
     if (parts.size() == 3 && parts[2] == "delete" && post) return delete_visit(c, id_at(1));
   } else if (parts[0] == "study.csv" && parts.size() == 1 && get) {
     return study_csv(c);
-  } else if (parts[0] == "users" && parts.size() == 1) {
+  } else if (parts[0] == "account" && parts.size() == 1) {
+    if (get) return account_page(c, "", 200);
+    if (post) return change_password(c);
+  } else if (parts[0] == "users") {
     if (!c.user().admin) throw HttpError{403, "only an administrator manages accounts", "users"};
-    if (get) return users_page(c, "");
-    if (post) return add_user(c);
+    if (parts.size() == 1 && get) return users_page(c, "");
+    if (parts.size() == 1 && post) return add_user(c);
+    if (parts.size() == 2 && parts[1] == "password" && post) return reset_password(c);
   } else if (parts[0] == "audit" && parts.size() == 1 && get) {
     if (!c.user().admin) throw HttpError{403, "only an administrator reads the audit log", "audit"};
     return audit_page(c);
@@ -683,7 +687,11 @@ void App::users_page(Context& c, const std::string& message) {
           "<label>User <input name=\"user\" required maxlength=\"64\" autocomplete=\"off\"></label>"
           "<label>Password (at least 10 characters) <input name=\"password\" type=\"password\" required minlength=\"10\" "
           "autocomplete=\"new-password\"></label><label><input type=\"checkbox\" name=\"admin\" value=\"1\"> administrator"
-          "</label><button type=\"submit\">Add user</button></form>";
+          "</label><button type=\"submit\">Add user</button></form>"
+          "<h2>Set a user's password</h2><form method=\"post\" action=\"/users/password\" class=\"card\">" + c.csrf_input() +
+          "<label>User <input name=\"user\" required maxlength=\"64\" autocomplete=\"off\"></label>"
+          "<label>New password (at least 10 characters) <input name=\"password\" type=\"password\" required minlength=\"10\" "
+          "autocomplete=\"new-password\"></label><button type=\"submit\">Set the password</button></form>";
   store_.audit(c.user().name, "view", "users");
   send_page(c, 200, "Users", body);
 }
@@ -695,6 +703,38 @@ void App::add_user(Context& c) {
   const std::int64_t id = store_.add_user(name, password, admin);
   store_.audit(c.user().name, "create", "user " + std::to_string(id), name + (admin ? " (administrator)" : ""));
   users_page(c, "Added " + name + ".");
+}
+
+void App::account_page(Context& c, const std::string& message, int status) {
+  std::string body = "<h1>Account</h1><p>Signed in as " + esc(c.user().name) + (c.user().admin ? " (administrator)" : "") + ".</p>";
+  if (!message.empty()) body += "<p class=\"" + std::string(status == 200 ? "ok" : "error") + "\">" + esc(message) + "</p>";
+  body += "<h2>Change your password</h2><form method=\"post\" action=\"/account\" class=\"card\">" + c.csrf_input() +
+          "<label>Current password <input name=\"current\" type=\"password\" required autocomplete=\"current-password\"></label>"
+          "<label>New password (at least 10 characters) <input name=\"password\" type=\"password\" required minlength=\"10\" "
+          "autocomplete=\"new-password\"></label><button type=\"submit\">Change the password</button></form>";
+  send_page(c, status, "Account", body);
+}
+
+void App::change_password(Context& c) {
+  if (!store_.login(c.user().name, form_value(c.req, "current"))) {
+    store_.audit(c.user().name, "password change refused", "user " + std::to_string(c.user().id), "wrong current password");
+    return account_page(c, "The current password is not right.", 403);
+  }
+  store_.set_password(c.user().id, form_value(c.req, "password"), c.token);
+  store_.audit(c.user().name, "change", "user " + std::to_string(c.user().id), "password; other sessions ended");
+  account_page(c, "Password changed; your other sessions are signed out.", 200);
+}
+
+void App::reset_password(Context& c) {
+  const std::string name = text_field(c.req, "user", 64, true);
+  std::optional<User> user;
+  for (const User& u : store_.users()) {
+    if (u.name == name) user = u;
+  }
+  if (!user) throw HttpError{404, "no such user", "user"};
+  store_.set_password(user->id, form_value(c.req, "password"));
+  store_.audit(c.user().name, "change", "user " + std::to_string(user->id), "password set by an administrator; sessions ended");
+  users_page(c, "New password set for " + name + "; their sessions are signed out.");
 }
 
 void App::audit_page(Context& c) {

@@ -66,6 +66,9 @@ class App {
   void study_csv(Context& c);
   void users_page(Context& c, const std::string& message);
   void add_user(Context& c);
+  void account_page(Context& c, const std::string& message, int status);
+  void change_password(Context& c);
+  void reset_password(Context& c);
   void audit_page(Context& c);
   bool login_blocked(const std::string& key);
   void login_failed(const std::string& key);

@@ -110,7 +110,8 @@ TEST_F(AppTest, EveryRouteIsRefusedWithoutASession) {
       {"GET", "/visits/1"},  {"GET", "/visits/1/status"}, {"GET", "/visits/1/report"},
       {"GET", "/study.csv"}, {"GET", "/users"},           {"GET", "/audit"},
       {"POST", "/patients"}, {"POST", "/patients/1/visits"}, {"POST", "/visits/1/delete"},
-      {"POST", "/users"},    {"POST", "/logout"},         {"GET", "/no/such/page"}};
+      {"POST", "/users"},    {"POST", "/logout"},         {"GET", "/no/such/page"},
+      {"GET", "/account"},   {"POST", "/account"},        {"POST", "/users/password"}};
   for (const std::string& token : {std::string(), std::string(64, 'a'), std::string("x")}) {
     for (const auto& [method, path] : routes) {
       const auto res = send(method, path, token, {{"csrf", admin_csrf_}});
@@ -176,6 +177,25 @@ TEST_F(AppTest, LoginSetsAStrictHttpOnlyCookieAndIsRateLimited) {
   const std::string other = store_->start_session(clinician_, 3600, csrf);
   EXPECT_EQ(send("POST", "/logout", other, {{"csrf", csrf}}).status, 303);
   EXPECT_EQ(send("GET", "/", other).status, 303);
+}
+
+TEST_F(AppTest, PasswordsChangeWithTheCurrentOneAndEndOtherSessions) {
+  std::string csrf2;
+  const std::string second = store_->start_session(clinician_, 3600, csrf2);
+  EXPECT_EQ(send("POST", "/account", clinician_token_, {{"csrf", clinician_csrf_}, {"current", "not my password"}, {"password", "a brand new password"}}).status, 403);
+  EXPECT_TRUE(store_->login("clinician", "the clinician's password"));
+  EXPECT_EQ(send("POST", "/account", clinician_token_, {{"csrf", clinician_csrf_}, {"current", "the clinician's password"}, {"password", "short"}}).status, 400);
+  EXPECT_EQ(send("POST", "/account", clinician_token_, {{"csrf", clinician_csrf_}, {"current", "the clinician's password"}, {"password", "a brand new password"}}).status, 200);
+  EXPECT_TRUE(store_->login("clinician", "a brand new password"));
+  EXPECT_FALSE(store_->login("clinician", "the clinician's password"));
+  EXPECT_EQ(send("GET", "/", clinician_token_).status, 200);  // the session that asked stays
+  EXPECT_EQ(send("GET", "/", second).status, 303);            // the other one ended
+  // An administrator sets a forgotten password; a clinician cannot.
+  EXPECT_EQ(send("POST", "/users/password", clinician_token_, {{"csrf", clinician_csrf_}, {"user", "admin"}, {"password", "taken over at last"}}).status, 403);
+  EXPECT_EQ(admin_post("/users/password", {{"user", "clinician"}, {"password", "set by the admin"}}).status, 200);
+  EXPECT_TRUE(store_->login("clinician", "set by the admin"));
+  EXPECT_EQ(send("GET", "/", clinician_token_).status, 303);
+  EXPECT_EQ(admin_post("/users/password", {{"user", "nobody"}, {"password", "set by the admin"}}).status, 404);
 }
 
 TEST_F(AppTest, TextIsEscapedInEveryPageAndSqlStaysText) {

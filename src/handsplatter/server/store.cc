@@ -101,6 +101,19 @@ std::vector<User> Store::users() {
   return out;
 }
 
+void Store::set_password(std::int64_t user_id, const std::string& password, const std::string& keep_token) {
+  if (!acceptable_password(password)) throw Error("a password needs 10 to 1024 characters", "password");
+  const std::string hash = hash_password(password);
+  std::lock_guard lock(mutex_);
+  db_.transaction([&] {
+    db_.prepare("UPDATE users SET password_hash = ? WHERE id = ?").bind(1, hash).bind(2, user_id).run();
+    db_.prepare("DELETE FROM sessions WHERE user_id = ? AND token_hash != ?")
+        .bind(1, user_id)
+        .bind(2, keep_token.empty() ? std::string() : token_digest(keep_token))
+        .run();
+  });
+}
+
 std::int64_t Store::user_count() {
   std::lock_guard lock(mutex_);
   Statement s = db_.prepare("SELECT COUNT(*) FROM users");

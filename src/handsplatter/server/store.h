@@ -88,6 +88,8 @@ class Store {
   std::int64_t add_user(const std::string& name, const std::string& password, bool admin);
   std::optional<User> login(const std::string& name, const std::string& password);
   std::vector<User> users();
+  // A new password; every session of the user ends but `keep_token`'s (the one that asked).
+  void set_password(std::int64_t user_id, const std::string& password, const std::string& keep_token = {});
   std::int64_t user_count();
 
   // Sessions: the token goes to the browser, only its digest into the database.
