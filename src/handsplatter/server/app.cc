@@ -123,15 +123,6 @@ std::optional<std::int64_t> parse_id(const std::string& s) {
   return std::stoll(s);
 }
 
-std::string today() {
-  const std::time_t t = std::time(nullptr);
-  std::tm tm{};
-  localtime_r(&t, &tm);
-  char buffer[16];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%d", &tm);
-  return buffer;
-}
-
 std::string degrees(const std::optional<double>& v) {
   if (!v) return "&ndash;";
   char buffer[32];
@@ -459,8 +450,8 @@ void App::patient_page(Context& c, std::int64_t id) {
     body += "<p>No measured visit of this hand yet.</p>";
   } else {
     body += "<figure>" + trend_svg(measured) +
-            "<figcaption>Each joint's angle at every measured visit (dots; none where the interval was too wide to "
-            "report one) with its 95% interval (bars). Flexion positive, hyperextension negative.</figcaption></figure>";
+            "<figcaption>Each joint's angle at every measured visit (dots; none where the measurement failed) with its "
+            "95% interval (bars). Flexion positive, hyperextension negative.</figcaption></figure>";
   }
   if (measured.size() >= 2) {
     const VisitAngles& a = measured[measured.size() - 2];
@@ -480,8 +471,14 @@ void App::patient_page(Context& c, std::int64_t id) {
       } else {
         verdict = esc(verdict);
       }
+      // A reading that is not "ok" says so beside its number: wide is not precise enough for a
+      // clinical decision on its own.
+      auto reading = [](const std::optional<double>& deg, const std::string& qc) {
+        return degrees(deg) + (qc.empty() || qc == "ok" ? std::string() : " <span class=\"qc\">" + esc(qc) + "</span>");
+      };
       body += "<tr class=\"" + (j.verdict == "changed" ? std::string("changed") : std::string("same")) + "\"><td>" +
-              esc(j.finger + " " + j.joint) + "</td><td>" + degrees(j.before_deg) + "</td><td>" + degrees(j.after_deg) +
+              esc(j.finger + " " + j.joint) + "</td><td>" + reading(j.before_deg, j.before_qc) + "</td><td>" +
+              reading(j.after_deg, j.after_qc) +
               "</td><td>" + degrees(j.change_deg) + "</td><td>" + verdict + "</td></tr>";
     }
     body += "</tbody></table>";
@@ -505,7 +502,7 @@ void App::patient_page(Context& c, std::int64_t id) {
 
   body += "<h2>New visit</h2><form method=\"post\" action=\"/patients/" + std::to_string(id) +
           "/visits\" enctype=\"multipart/form-data\" class=\"card\" id=\"new-visit\">" + c.csrf_input() +
-          "<label>Date <input type=\"date\" name=\"date\" required value=\"" + today() + "\"></label>"
+          "<label>Date <input type=\"date\" name=\"date\" required value=\"" + Store::today() + "\"></label>"
           "<label>Hand <select name=\"side\"><option" + (side == "left" ? " selected" : "") + ">left</option><option" +
           (side == "right" ? " selected" : "") + ">right</option></select></label><label>Pose asked for <select name=\"pose\">";
   for (const std::string& p : kPoses) body += "<option>" + esc(p) + "</option>";

@@ -36,10 +36,11 @@ form.danger button { background: var(--bad); }
 .status.failed { color: var(--bad); }
 .status.done { color: var(--good); }
 tr.changed td { font-weight: 600; }
+span.qc { font-size: .75rem; color: var(--muted); font-weight: 400; }
 progress { width: 100%; height: 1.2rem; }
 figure { margin: 0 0 1rem; background: #fff; border: 1px solid var(--line); padding: .5rem; }
 figcaption { font-size: .85rem; color: var(--muted); }
-.trends { display: grid; grid-template-columns: repeat(auto-fill, minmax(165px, 1fr)); gap: .25rem; }
+.trends { display: grid; grid-template-columns: repeat(3, 1fr); gap: .25rem; max-width: 760px; }
 svg.trend { width: 100%; height: auto; }
 svg.trend .frame { fill: #fbfcfd; stroke: var(--line); }
 svg.trend .grid { stroke: var(--line); stroke-dasharray: 2 3; }
@@ -51,7 +52,8 @@ svg.trend .interval { stroke: var(--accent); stroke-width: 2; opacity: .45; }
 svg.trend .angle { fill: var(--accent); }
 svg.trend .line { fill: none; stroke: var(--accent); stroke-width: 1.2; }
 ul.uploads { columns: 2; font-size: .85rem; }
-@media (max-width: 600px) { ul.uploads { columns: 1; } th, td { padding: .3rem .25rem; font-size: .9rem; } }
+@media (max-width: 600px) { .trends { grid-template-columns: repeat(2, 1fr); } .trend-gap { display: none; }
+  ul.uploads { columns: 1; } th, td { padding: .3rem .25rem; font-size: .9rem; } }
 )css";
 
 inline constexpr std::string_view kAppJs = R"js('use strict';

@@ -51,14 +51,25 @@ std::int64_t Store::now() {
       .count();
 }
 
-std::string Store::now_text() {
+namespace {
+
+std::string formatted_now(const char* format, bool utc) {
   const std::time_t t = std::time(nullptr);
   std::tm tm{};
-  gmtime_r(&t, &tm);
+  if (utc) {
+    gmtime_r(&t, &tm);
+  } else {
+    localtime_r(&t, &tm);
+  }
   char buffer[32];
-  std::strftime(buffer, sizeof buffer, "%Y-%m-%dT%H:%M:%SZ", &tm);
+  std::strftime(buffer, sizeof buffer, format, &tm);
   return buffer;
 }
+
+}  // namespace
+
+std::string Store::now_text() { return formatted_now("%Y-%m-%dT%H:%M:%SZ", true); }
+std::string Store::today() { return formatted_now("%Y-%m-%d", false); }
 
 std::int64_t Store::add_user(const std::string& name, const std::string& password, bool admin) {
   if (name.empty() || name.size() > 64) throw Error("a user name needs 1 to 64 characters", "user name");

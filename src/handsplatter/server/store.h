@@ -83,6 +83,7 @@ class Store {
 
   static std::int64_t now();  // Unix seconds
   static std::string now_text();  // UTC, ISO 8601
+  static std::string today();     // the clinic's date (local time), YYYY-MM-DD
 
   // Users. add_user throws hs::Error when the name is taken, empty or the password too short.
   std::int64_t add_user(const std::string& name, const std::string& password, bool admin);

@@ -47,11 +47,17 @@ std::vector<std::pair<std::string, std::string>> trend_joints() {
 std::vector<JointChange> change_between(const VisitAngles& before, const VisitAngles& after) {
   std::vector<JointChange> out;
   for (const auto& [finger, joint] : trend_joints()) {
-    JointChange c{finger, joint, {}, {}, {}, {}, "not measured at both visits"};
+    JointChange c{finger, joint, {}, {}, {}, {}, {}, {}, "not measured at both visits"};
     const VisitAngle* a = find(before, finger, joint);
     const VisitAngle* b = find(after, finger, joint);
-    if (a != nullptr) c.before_deg = a->angle_deg;
-    if (b != nullptr) c.after_deg = b->angle_deg;
+    if (a != nullptr) {
+      c.before_deg = a->angle_deg;
+      c.before_qc = a->qc;
+    }
+    if (b != nullptr) {
+      c.after_deg = b->angle_deg;
+      c.after_qc = b->qc;
+    }
     if (a != nullptr && b != nullptr && a->angle_deg && b->angle_deg) {
       c.change_deg = *b->angle_deg - *a->angle_deg;
       const auto sa = sd_of(*a);
@@ -69,7 +75,7 @@ std::vector<JointChange> change_between(const VisitAngles& before, const VisitAn
 }
 
 std::string trend_svg(const std::vector<VisitAngles>& visits) {
-  // One small plot a joint, laid out by the page (two a row on a phone, five on a desk).
+  // One small plot a joint, laid out by the page (a finger a row on a desk, two a row on a phone).
   constexpr int kPanelW = 200, kPanelH = 130, kLeft = 34, kTop = 22, kPlotW = 156, kPlotH = 80;
   double lo = -10, hi = 100;
   for (const VisitAngles& v : visits) {
@@ -125,6 +131,8 @@ std::string trend_svg(const std::vector<VisitAngles>& visits) {
              "\" class=\"date end\">" + html_escape(visits.back().visit.date) + "</text>";
     }
     out += svg + "</svg>\n";
+    // The thumb has no DIP: an empty cell keeps each finger on its own row of three.
+    if (finger == "thumb" && joint == "IP") out += "<div class=\"trend-gap\" aria-hidden=\"true\"></div>\n";
   }
   return out + "</div>\n";
 }

@@ -24,6 +24,7 @@ struct VisitAngles {
 struct JointChange {
   std::string finger, joint;
   std::optional<double> before_deg, after_deg, change_deg, uncertainty_deg;  // uncertainty: the 95% half-width
+  std::string before_qc, after_qc;  // each reading's verdict (ok, wide, failed; empty: no reading)
   std::string verdict;  // "changed", "within uncertainty", or "not measured at both visits"
 };
 
@@ -32,8 +33,9 @@ std::vector<std::pair<std::string, std::string>> trend_joints();
 
 std::vector<JointChange> change_between(const VisitAngles& before, const VisitAngles& after);
 
-// A small SVG plot per joint in a <div class="trends"> (the page's grid lays them out: two a
-// row on a phone), the visits along x in date order, one y scale for all; every text escaped.
+// A small SVG plot per joint in a <div class="trends"> (the page's grid lays them out: a finger
+// a row, two plots a row on a phone), the visits along x in date order, one y scale for all;
+// every text escaped.
 std::string trend_svg(const std::vector<VisitAngles>& visits);
 
 // The rows of angles.csv for the visits: subject (the patient's clinic id, or for a study the
