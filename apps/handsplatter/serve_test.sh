@@ -78,6 +78,8 @@ check_files() {
 "$bin" -q synth --out "$work/cap1" --views 16 --size 480x360 --seed 5 >/dev/null || bad "synth 1"
 "$bin" -q synth --out "$work/cap2" --views 16 --size 480x360 --seed 5 --capture-seed 6 --pose hook >/dev/null || bad "synth 2"
 
+"$bin" serve --data "$data" --listen 127.0.0.1:0 >"$work/nouser.log" 2>&1
+[[ $? == 2 ]] && grep -q "no user can sign in yet" "$work/nouser.log" || bad "serve without an account: $(cat "$work/nouser.log")"
 echo "fault test password" | "$bin" serve --data "$data" --add-user admin || bad "--add-user"
 "$bin" serve --data "$data" --add-user admin </dev/null 2>/dev/null && bad "an empty password was taken"
 [[ $(db "SELECT COUNT(*) FROM users") == 1 ]] || bad "one user expected"
