@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "handsplatter/core/assets.h"
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/file_util.h"
 #include "handsplatter/core/log.h"
@@ -552,6 +553,18 @@ void App::add_visit(Context& c, std::int64_t patient_id) {
     throw HttpError{400, std::to_string(uploads.size()) + " different photos; a measurement needs at least 8 (15-30 is best)", "photos"};
   }
   const std::int64_t id = store_.add_visit(v, uploads);
+  // A visit deleted meanwhile that had the same photo may have taken the file between its
+  // storing and this commit (it was not yet in use); now that it is, put it back.
+  for (const Upload& u : uploads) {
+    if (std::filesystem::exists(folder / u.stored_name)) continue;
+    for (auto it = files.first; it != files.second; ++it) {
+      if (sha256_hex_of_bytes(it->second.content) != u.sha256) continue;
+      write_file_atomic(folder / u.stored_name, [&](std::ostream& out) {
+        out.write(it->second.content.data(), static_cast<std::streamsize>(it->second.content.size()));
+      });
+      break;
+    }
+  }
   store_.audit(c.user().name, "create", "visit " + std::to_string(id),
                "patient " + std::to_string(patient_id) + ", " + std::to_string(uploads.size()) + " files");
   if (queue_ != nullptr) queue_->notify();

@@ -116,7 +116,9 @@ TEST_F(AppTest, EveryRouteIsRefusedWithoutASession) {
     for (const auto& [method, path] : routes) {
       const auto res = send(method, path, token, {{"csrf", admin_csrf_}});
       EXPECT_TRUE(res.status == 303 || res.status == 401) << method << " " << path << ": " << res.status;
-      if (res.status == 303) EXPECT_EQ(res.get_header_value("Location"), "/login");
+      if (res.status == 303) {
+        EXPECT_EQ(res.get_header_value("Location"), "/login");
+      }
       EXPECT_EQ(res.body.find("SECRET"), std::string::npos) << path;
       EXPECT_EQ(res.body.find("secret"), std::string::npos) << path;
     }
@@ -286,8 +288,8 @@ TEST_F(AppTest, UploadsAreCheckedByContentSizeAndPixels) {
 }
 
 TEST_F(AppTest, MalformedPathsAndIdsAreNotFound) {
-  for (const std::string& path : {"/patients/abc", "/patients/99999999999999999999", "/patients/-1", "/visits/",
-                                  "/visits/7", "/patients/1/../../etc", "/visits/1/report", "/%00"}) {
+  for (const char* path : {"/patients/abc", "/patients/99999999999999999999", "/patients/-1", "/visits/", "/visits/7",
+                           "/patients/1/../../etc", "/visits/1/report", "/%00"}) {
     const auto res = send("GET", path, admin_token_);
     EXPECT_EQ(res.status, 404) << path;
   }
