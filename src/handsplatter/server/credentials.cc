@@ -4,12 +4,28 @@
 
 #include <array>
 #include <cstdint>
+#include <semaphore>
 
 #include "handsplatter/core/error.h"
 
 namespace hs::server {
 
 namespace {
+
+// At most two argon2id hashes at once, whatever the number of requests: each takes 64 MiB, and
+// a burst of sign-ins (an attacker's, before the rate limit has counted their failures) must not
+// take the machine's memory.
+std::counting_semaphore<2>& hashing_slots() {
+  static std::counting_semaphore<2> slots(2);
+  return slots;
+}
+
+struct HashingSlot {
+  HashingSlot() { hashing_slots().acquire(); }
+  ~HashingSlot() { hashing_slots().release(); }
+  HashingSlot(const HashingSlot&) = delete;
+  HashingSlot& operator=(const HashingSlot&) = delete;
+};
 
 void start_sodium() {
   static const int started = sodium_init();
@@ -28,6 +44,7 @@ std::string hex(const unsigned char* bytes, std::size_t n) {
 std::string hash_password(std::string_view password) {
   start_sodium();
   std::array<char, crypto_pwhash_STRBYTES> out{};
+  const HashingSlot slot;
   if (crypto_pwhash_str(out.data(), password.data(), password.size(), crypto_pwhash_OPSLIMIT_INTERACTIVE,
                         crypto_pwhash_MEMLIMIT_INTERACTIVE) != 0) {
     throw Error("cannot hash the password (out of memory)", "argon2id");
@@ -37,6 +54,7 @@ std::string hash_password(std::string_view password) {
 
 bool verify_password(std::string_view password, const std::string& hash) {
   start_sodium();
+  const HashingSlot slot;
   return crypto_pwhash_str_verify(hash.c_str(), password.data(), password.size()) == 0;
 }
 

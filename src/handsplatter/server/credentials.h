@@ -2,7 +2,8 @@
 // a few tenths of a second a hash, which is what makes a stolen database slow to attack),
 // random tokens for sessions and CSRF, the hash under which a session token is stored (so the
 // database never holds a token that would let its reader log in), and a comparison that takes
-// the same time whatever the bytes.
+// the same time whatever the bytes. At most two hashes are computed at once (a bound on the
+// memory a burst of sign-ins can take: 2 x 64 MiB); the others wait their turn.
 #pragma once
 
 #include <string>
