@@ -6,3 +6,4 @@ hs_library(server
 hs_test(database SOURCES database_test.cc DEPS hs::server)
 hs_test(app SOURCES app_test.cc DEPS hs::server opencv_imgcodecs opencv_imgproc)
 hs_fuzzer(app SOURCES app_fuzz.cc DEPS hs::server SEEDS ${CMAKE_CURRENT_SOURCE_DIR}/testdata/fuzz/app)
+hs_test(concurrency SOURCES concurrency_test.cc DEPS hs::server opencv_imgcodecs TSAN)

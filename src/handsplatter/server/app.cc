@@ -335,19 +335,28 @@ void App::route(Context& c) {
   throw HttpError{404, "no such page", path};
 }
 
-bool App::login_blocked(const std::string& key) {
-  std::lock_guard lock(failures_mutex_);
-  auto it = failures_.find(key);
-  if (it == failures_.end()) return false;
-  const auto cutoff = std::chrono::steady_clock::now() - std::chrono::seconds(options_.login_window_s);
-  while (!it->second.empty() && it->second.front() < cutoff) it->second.pop_front();
-  return static_cast<int>(it->second.size()) >= options_.login_failures;
-}
-
-void App::login_failed(const std::string& key) {
+bool App::take_attempt(const std::string& address, const std::string& name) {
+  // Checked and counted in one step, so that requests arriving together cannot all pass the
+  // check before any of them is counted; a sign-in that succeeds takes its count back.
   std::lock_guard lock(failures_mutex_);
   if (failures_.size() > 100000) failures_.clear();  // a flood of made-up names cannot fill memory
-  failures_[key].push_back(std::chrono::steady_clock::now());
+  const auto now = std::chrono::steady_clock::now();
+  const auto cutoff = now - std::chrono::seconds(options_.login_window_s);
+  for (const std::string* key : {&address, &name}) {
+    auto& times = failures_[*key];
+    while (!times.empty() && times.front() < cutoff) times.pop_front();
+    if (static_cast<int>(times.size()) >= options_.login_failures) return false;
+  }
+  failures_[address].push_back(now);
+  failures_[name].push_back(now);
+  return true;
+}
+
+void App::attempt_succeeded(const std::string& address, const std::string& name) {
+  std::lock_guard lock(failures_mutex_);
+  failures_.erase(name);
+  auto& times = failures_[address];
+  if (!times.empty()) times.pop_back();
 }
 
 void App::login_page(Context& c, const std::string& message, int status) {
@@ -365,21 +374,16 @@ void App::login(Context& c) {
   const std::string password = form_value(c.req, "password");
   const std::string by_address = "address " + c.req.remote_addr;
   const std::string by_name = "user " + name;
-  if (login_blocked(by_address) || login_blocked(by_name)) {
+  if (!take_attempt(by_address, by_name)) {
     store_.audit(name, "login refused", "session", "too many failed sign-ins from " + c.req.remote_addr);
     return login_page(c, "Too many failed sign-ins: wait a quarter of an hour and try again.", 429);
   }
   const std::optional<User> user = name.size() <= 64 ? store_.login(name, password) : std::nullopt;
   if (!user) {
-    login_failed(by_address);
-    login_failed(by_name);
     store_.audit(valid_utf8_text(name, false) ? name : "?", "login failed", "session", "from " + c.req.remote_addr);
     return login_page(c, "Wrong user name or password.", 401);
   }
-  {
-    std::lock_guard lock(failures_mutex_);
-    failures_.erase(by_name);
-  }
+  attempt_succeeded(by_address, by_name);
   std::string csrf;
   const std::string token = store_.start_session(user->id, options_.session_seconds, csrf);
   c.res.set_header("Set-Cookie", std::string(kCookie) + "=" + token + "; Path=/; HttpOnly; SameSite=Strict; Max-Age=" +

@@ -70,8 +70,9 @@ class App {
   void change_password(Context& c);
   void reset_password(Context& c);
   void audit_page(Context& c);
-  bool login_blocked(const std::string& key);
-  void login_failed(const std::string& key);
+  // Whether a sign-in may be tried (and counts it as failed until attempt_succeeded).
+  bool take_attempt(const std::string& address, const std::string& name);
+  void attempt_succeeded(const std::string& address, const std::string& name);
 
   Store& store_;
   MeasureQueue* queue_;
