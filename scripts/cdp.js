@@ -106,11 +106,21 @@ function launch({ width = 1280, height = 1000 } = {}) {
       async resize(w, h, mobile = false) {
         await s('Emulation.setDeviceMetricsOverride', { width: w, height: h, deviceScaleFactor: 1, mobile });
       },
+      // A page that is loading itself again (a script's reload) has no size for a moment: try
+      // again a few times before giving up.
       async shot(file, clip) {
         const params = { format: 'png', captureBeyondViewport: !clip };
         if (clip) params.clip = { ...clip, scale: 1 };
-        const { data } = await s('Page.captureScreenshot', params);
-        fs.writeFileSync(file, Buffer.from(data, 'base64'));
+        for (let attempt = 1; ; attempt++) {
+          try {
+            const { data } = await s('Page.captureScreenshot', params);
+            fs.writeFileSync(file, Buffer.from(data, 'base64'));
+            return;
+          } catch (e) {
+            if (attempt >= 20 || !/0 width|0 height/.test(e.message)) throw e;
+            await sleep(250);
+          }
+        }
       },
     };
     return page;
