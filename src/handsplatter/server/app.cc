@@ -234,7 +234,7 @@ void App::handle(const httplib::Request& request, httplib::Response& response) {
       response.set_content(json_text({{"error", message}}), "application/json");
     } else {
       send_page(c, e.status, "Not done", "<h1>Not done</h1><p class=\"error\">" + esc(message) +
-                                             "</p><p><a href=\"javascript:history.back()\">Back</a></p>");
+                                             "</p><p><a href=\"/\">Back to the patients</a></p>");
     }
   } catch (const Error& e) {
     // Input the libraries refused (an upload, a duplicate id): the user's to fix.
