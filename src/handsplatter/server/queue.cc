@@ -16,6 +16,7 @@
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/file_util.h"
 #include "handsplatter/core/log.h"
+#include "handsplatter/core/subprocess.h"
 #include "handsplatter/report/measure_result.h"
 
 extern char** environ;
@@ -33,24 +34,11 @@ struct StageShare {
 constexpr std::array<StageShare, 6> kStages{{
     {"images", 3}, {"poses", 50}, {"landmarks", 12}, {"masks", 20}, {"splats", 10}, {"results", 5}}};
 
-std::string read_tail(const std::filesystem::path& path, std::size_t bytes) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return {};
-  in.seekg(0, std::ios::end);
-  const auto size = static_cast<std::size_t>(std::max<std::streamoff>(0, in.tellg()));
-  const std::size_t from = size > bytes ? size - bytes : 0;
-  in.seekg(static_cast<std::streamoff>(from));
-  std::string text(size - from, '\0');
-  in.read(text.data(), static_cast<std::streamsize>(text.size()));
-  return text;
-}
-
-std::vector<std::string> lines_of(const std::string& text) {
+// The last lines of a measurement's log (its own progress lines and errors are near the end).
+std::vector<std::string> last_lines(const std::filesystem::path& log) {
   std::vector<std::string> lines;
-  std::istringstream in(text);
+  std::istringstream in(tail_of_file(log, 200));
   for (std::string line; std::getline(in, line);) {
-    const std::size_t cr = line.rfind('\r');  // a redrawn progress bar
-    if (cr != std::string::npos) line = line.substr(cr + 1);
     if (!line.empty()) lines.push_back(line);
   }
   return lines;
@@ -80,7 +68,7 @@ void kill_leftover(const Visit& visit, const std::filesystem::path& workspace) {
 }  // namespace
 
 MeasureProgress read_progress(const std::filesystem::path& log) {
-  const std::vector<std::string> lines = lines_of(read_tail(log, 16384));
+  const std::vector<std::string> lines = last_lines(log);
   MeasureProgress progress{"waiting", 0};
   for (auto line = lines.rbegin(); line != lines.rend(); ++line) {
     if (line->rfind("results in ", 0) == 0) return {"results", 100};
@@ -104,7 +92,7 @@ MeasureProgress read_progress(const std::filesystem::path& log) {
 }
 
 std::string failure_reason(const std::filesystem::path& log, int exit_code) {
-  const std::vector<std::string> lines = lines_of(read_tail(log, 16384));
+  const std::vector<std::string> lines = last_lines(log);
   for (auto line = lines.rbegin(); line != lines.rend(); ++line) {
     if (line->rfind("handsplatter: ", 0) == 0) return line->substr(14);
   }
