@@ -153,6 +153,15 @@ TEST(Store, UsersSessionsAndTheQueue) {
   EXPECT_EQ(store.visit(first)->status, "done");
   ASSERT_EQ(store.angles(first).size(), 1u);
   EXPECT_EQ(store.angles(first)[0].angle_deg, 45.0);
+  // The list page's one query says what the visits themselves say.
+  store.add_patient("P-0", "");
+  const auto summaries = store.patient_summaries();
+  ASSERT_EQ(summaries.size(), 2u);
+  EXPECT_EQ(summaries[0].patient.clinic_id, "P-0");
+  EXPECT_EQ(summaries[0].visits, 0);
+  EXPECT_EQ(summaries[0].last_date, "");
+  EXPECT_EQ(summaries[1].visits, static_cast<std::int64_t>(store.visits(patient).size()));
+  EXPECT_EQ(summaries[1].last_date, store.visits(patient).back().date);
   EXPECT_TRUE(store.upload_in_use("a.png"));
   store.delete_visit(first);
   EXPECT_FALSE(store.upload_in_use("a.png"));

@@ -190,6 +190,16 @@ std::vector<Patient> Store::patients() {
   return out;
 }
 
+std::vector<PatientSummary> Store::patient_summaries() {
+  std::lock_guard lock(mutex_);
+  Statement s = db_.prepare(
+      "SELECT p.id, p.clinic_id, p.name, p.created_at, COUNT(v.id), IFNULL(MAX(v.date), '') FROM patients p "
+      "LEFT JOIN visits v ON v.patient_id = p.id GROUP BY p.id ORDER BY p.clinic_id");
+  std::vector<PatientSummary> out;
+  while (s.step()) out.push_back({Patient{s.integer(0), s.text(1), s.text(2), s.text(3)}, s.integer(4), s.text(5)});
+  return out;
+}
+
 std::int64_t Store::add_visit(const NewVisit& visit, const std::vector<Upload>& uploads) {
   std::lock_guard lock(mutex_);
   std::int64_t id = 0;

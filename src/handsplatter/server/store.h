@@ -39,6 +39,12 @@ struct Patient {
   std::string created_at;
 };
 
+struct PatientSummary {
+  Patient patient;
+  std::int64_t visits = 0;
+  std::string last_date;  // of the latest visit; empty without one
+};
+
 struct Visit {
   std::int64_t id = 0;
   std::int64_t patient_id = 0;
@@ -102,6 +108,8 @@ class Store {
   std::int64_t add_patient(const std::string& clinic_id, const std::string& name);
   std::optional<Patient> patient(std::int64_t id);
   std::vector<Patient> patients();
+  // Every patient with their visit count and latest visit's date, in one query (the list page).
+  std::vector<PatientSummary> patient_summaries();
 
   // Visits. add_visit records the visit, its uploads (already stored under their names) and
   // queues it, in one transaction.
