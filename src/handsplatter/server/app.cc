@@ -156,6 +156,12 @@ std::vector<std::string> split_path(const std::string& path) {
   return parts;
 }
 
+// The form field for a new password, with the rule the store enforces (acceptable_password).
+std::string new_password_input() {
+  return "<label>New password (at least 10 characters) <input name=\"password\" type=\"password\" required "
+         "minlength=\"10\" autocomplete=\"new-password\"></label>";
+}
+
 std::string status_words(const Visit& v) {
   if (v.status == "done") return "measured";
   if (v.status == "failed") return "failed";
@@ -225,26 +231,22 @@ void App::handle(const httplib::Request& request, httplib::Response& response) {
   Context c{request, response, std::nullopt, {}, false};
   response.status = 200;
   security_headers(response);
+  // A refusal in words: a JSON error for the data routes, a page for the others.
+  auto refuse = [&](int status, const std::string& message, const std::string& after) {
+    if (c.data_route) {
+      response.status = status;
+      response.set_content(json_text({{"error", message}}), "application/json");
+    } else {
+      send_page(c, status, "Not done", "<h1>Not done</h1><p class=\"error\">" + esc(message) + "</p>" + after);
+    }
+  };
   try {
     route(c);
   } catch (const HttpError& e) {
-    const std::string message = e.field.empty() ? e.message : e.field + ": " + e.message;
-    if (c.data_route) {
-      response.status = e.status;
-      response.set_content(json_text({{"error", message}}), "application/json");
-    } else {
-      send_page(c, e.status, "Not done", "<h1>Not done</h1><p class=\"error\">" + esc(message) +
-                                             "</p><p><a href=\"/\">Back to the patients</a></p>");
-    }
+    refuse(e.status, e.field.empty() ? e.message : e.field + ": " + e.message, "<p><a href=\"/\">Back to the patients</a></p>");
   } catch (const Error& e) {
     // Input the libraries refused (an upload, a duplicate id): the user's to fix.
-    const std::string message = e.what_part() + (e.where().empty() ? "" : " (" + e.where() + ")");
-    if (c.data_route) {
-      response.status = 400;
-      response.set_content(json_text({{"error", message}}), "application/json");
-    } else {
-      send_page(c, 400, "Not done", "<h1>Not done</h1><p class=\"error\">" + esc(message) + "</p>");
-    }
+    refuse(400, e.what_part() + (e.where().empty() ? "" : " (" + e.where() + ")"), "");
   } catch (const std::exception& e) {
     log_warning(std::string("serve: ") + request.method + " " + request.path + ": " + e.what());
     response.status = 500;
@@ -403,16 +405,15 @@ void App::logout(Context& c) {
 
 void App::patients_page(Context& c) {
   std::string body = "<h1>Patients</h1>";
-  const auto patients = store_.patients();
+  const auto patients = store_.patient_summaries();
   if (patients.empty()) {
     body += "<p>No patients yet.</p>";
   } else {
     body += "<table><thead><tr><th>Patient</th><th>Name</th><th>Visits</th><th>Last visit</th></tr></thead><tbody>";
-    for (const Patient& p : patients) {
-      const auto visits = store_.visits(p.id);
-      body += "<tr><td><a href=\"/patients/" + std::to_string(p.id) + "\">" + esc(p.clinic_id) + "</a></td><td>" +
-              esc(p.name) + "</td><td>" + std::to_string(visits.size()) + "</td><td>" +
-              (visits.empty() ? std::string("&ndash;") : esc(visits.back().date)) + "</td></tr>";
+    for (const PatientSummary& p : patients) {
+      body += "<tr><td><a href=\"/patients/" + std::to_string(p.patient.id) + "\">" + esc(p.patient.clinic_id) +
+              "</a></td><td>" + esc(p.patient.name) + "</td><td>" + std::to_string(p.visits) + "</td><td>" +
+              (p.last_date.empty() ? std::string("&ndash;") : esc(p.last_date)) + "</td></tr>";
     }
     body += "</tbody></table>";
   }
@@ -698,14 +699,13 @@ void App::users_page(Context& c, const std::string& message) {
     body += "<tr><td>" + esc(u.name) + "</td><td>" + (u.admin ? "administrator" : "clinician") + "</td></tr>";
   }
   body += "</tbody></table><h2>New user</h2><form method=\"post\" action=\"/users\" class=\"card\">" + c.csrf_input() +
-          "<label>User <input name=\"user\" required maxlength=\"64\" autocomplete=\"off\"></label>"
-          "<label>Password (at least 10 characters) <input name=\"password\" type=\"password\" required minlength=\"10\" "
-          "autocomplete=\"new-password\"></label><label><input type=\"checkbox\" name=\"admin\" value=\"1\"> administrator"
-          "</label><button type=\"submit\">Add user</button></form>"
+          "<label>User <input name=\"user\" required maxlength=\"64\" autocomplete=\"off\"></label>" +
+          new_password_input() +
+          "<label><input type=\"checkbox\" name=\"admin\" value=\"1\"> administrator</label>"
+          "<button type=\"submit\">Add user</button></form>"
           "<h2>Set a user's password</h2><form method=\"post\" action=\"/users/password\" class=\"card\">" + c.csrf_input() +
-          "<label>User <input name=\"user\" required maxlength=\"64\" autocomplete=\"off\"></label>"
-          "<label>New password (at least 10 characters) <input name=\"password\" type=\"password\" required minlength=\"10\" "
-          "autocomplete=\"new-password\"></label><button type=\"submit\">Set the password</button></form>";
+          "<label>User <input name=\"user\" required maxlength=\"64\" autocomplete=\"off\"></label>" +
+          new_password_input() + "<button type=\"submit\">Set the password</button></form>";
   store_.audit(c.user().name, "view", "users");
   send_page(c, 200, "Users", body);
 }
@@ -723,9 +723,8 @@ void App::account_page(Context& c, const std::string& message, int status) {
   std::string body = "<h1>Account</h1><p>Signed in as " + esc(c.user().name) + (c.user().admin ? " (administrator)" : "") + ".</p>";
   if (!message.empty()) body += "<p class=\"" + std::string(status == 200 ? "ok" : "error") + "\">" + esc(message) + "</p>";
   body += "<h2>Change your password</h2><form method=\"post\" action=\"/account\" class=\"card\">" + c.csrf_input() +
-          "<label>Current password <input name=\"current\" type=\"password\" required autocomplete=\"current-password\"></label>"
-          "<label>New password (at least 10 characters) <input name=\"password\" type=\"password\" required minlength=\"10\" "
-          "autocomplete=\"new-password\"></label><button type=\"submit\">Change the password</button></form>";
+          "<label>Current password <input name=\"current\" type=\"password\" required autocomplete=\"current-password\"></label>" +
+          new_password_input() + "<button type=\"submit\">Change the password</button></form>";
   send_page(c, status, "Account", body);
 }
 
