@@ -1,7 +1,8 @@
 #!/usr/bin/env python3
 """Do the 95% intervals hold the truth? Coverage, verdicts and reliability against a cohort's truth.
 
-    bench/coverage.py TRUTH.csv SUBJECTS.json NAME=ANGLES.csv [NAME=ANGLES.csv ...] [--svg OUT.svg]
+    bench/coverage.py TRUTH.csv SUBJECTS.json NAME=ANGLES.csv [NAME=ANGLES.csv ...]
+                      [TRUTH.csv SUBJECTS.json NAME=ANGLES.csv ...] [--svg OUT.svg]
 
 TRUTH.csv is a cohort's truth_angles.csv, SUBJECTS.json maps each subject to its pose
 (bench/records/*/subjects.json, or a cohort folder's: then SUBJECT/truth/capture.json is read).
@@ -11,7 +12,8 @@ value, share ok, the coverage of the 95% interval over every joint with one, the
 joints alone, MAE; then Spearman's rank correlation of the interval's width with the absolute
 error, and the reliability table: the share of true angles inside the central 50, 80, 90 and
 95% intervals, each taken as angle +- z * (high - low) / 3.92 (the intervals are normal). --svg
-draws the reliability diagram of every table.
+draws the reliability diagram of every table. Another TRUTH.csv SUBJECTS.json pair scores the
+tables after it against another cohort (both hand models in one diagram).
 """
 import csv
 import json
@@ -134,12 +136,22 @@ def main():
         i = args.index("--svg")
         out_svg = args[i + 1]
         del args[i:i + 2]
-    if len(args) < 3:
+    if len(args) < 3 or "=" in args[0] or "=" in args[1]:
         sys.exit(__doc__)
-    truth = {(r["subject"], r["finger"], r["joint"]): float(r["angle_deg"])
-             for r in csv.DictReader(open(args[0])) if r["angle_deg"]}
-    pose_of = poses(args[1])
-    tables = [(a.split("=", 1)[0], load(a.split("=", 1)[1], truth, pose_of)) for a in args[2:]]
+    tables = []
+    i = 0
+    while i < len(args):
+        if "=" not in args[i]:
+            if i + 1 >= len(args) or "=" in args[i + 1]:
+                sys.exit(__doc__)
+            truth = {(r["subject"], r["finger"], r["joint"]): float(r["angle_deg"])
+                     for r in csv.DictReader(open(args[i])) if r["angle_deg"]}
+            pose_of = poses(args[i + 1])
+            i += 2
+            continue
+        name, path = args[i].split("=", 1)
+        tables.append((name, load(path, truth, pose_of)))
+        i += 1
     groups = sorted({r["pose"] for _, rows in tables for r in rows})
     print("Per cell: joints, share with a value, share ok | coverage of the 95% interval (every joint "
           "with one) | coverage on ok joints (their count) | MAE on every joint with a value\n")

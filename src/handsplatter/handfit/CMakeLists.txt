@@ -4,3 +4,4 @@ hs_library(handfit
   DEPS hs::reconstruct hs::goniometry hs::core Ceres::ceres opencv_imgproc)
 hs_test(hand_model SOURCES hand_model_test.cc DEPS hs::handfit)
 hs_test(hand_fit SOURCES hand_fit_test.cc DEPS hs::handfit)
+hs_test(shared_error SOURCES shared_error_test.cc DEPS hs::handfit)

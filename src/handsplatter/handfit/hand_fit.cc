@@ -374,9 +374,9 @@ Eigen::VectorXd angles_of(const HandParameters& p, Handedness hand) {
   return angles_of_joints(joint_centres(p, hand), hand);
 }
 
-// Each angle's variance from the landmark error every view shares (shared_error.h): independent
-// isotropic offsets of the joint centres, through each angle's gradient by central differences.
-// `angles` are angles_of_joints(joints), whose anatomical rows give each finger's curl.
+// Each angle's variance from the landmark error every view shares (shared_error.h): correlated
+// offsets of the joint centres, through each angle's gradient by central differences. `angles`
+// are angles_of_joints(joints), whose anatomical rows give each finger's curl.
 Eigen::VectorXd shared_error_variance(const HandLandmarks3& joints, const Eigen::VectorXd& angles,
                                       Handedness hand) {
   const auto& measured = measured_joints();
@@ -384,20 +384,18 @@ Eigen::VectorXd shared_error_variance(const HandLandmarks3& joints, const Eigen:
   for (std::size_t j = 0; j < measured.size(); ++j) {
     if (std::isfinite(angles[2 * j])) curl[static_cast<int>(measured[j].finger)] += angles[2 * j];
   }
-  const double palm = (joints[9] - joints[0]).norm();
-  Eigen::VectorXd variance = Eigen::VectorXd::Zero(angles.size());
+  const double h = 1e-4 * (joints[9] - joints[0]).norm();
+  Eigen::MatrixXd slope(angles.size(), 63);
   for (int l = 0; l < 21; ++l) {
-    const double sd = shared_error_share(l, curl) * palm;
-    const double h = 1e-4 * palm;
     for (int axis = 0; axis < 3; ++axis) {
       HandLandmarks3 plus = joints, minus = joints;
       plus[l][axis] += h;
       minus[l][axis] -= h;
-      const Eigen::VectorXd slope = (angles_of_joints(plus, hand) - angles_of_joints(minus, hand)) / (2 * h);
-      variance += (sd * slope).cwiseAbs2();
+      slope.col(3 * l + axis) = (angles_of_joints(plus, hand) - angles_of_joints(minus, hand)) / (2 * h);
     }
   }
-  return variance;
+  // The table's correlations are rounded, so a product may come out a hair below zero.
+  return (slope * shared_error_covariance(joints, curl)).cwiseProduct(slope).rowwise().sum().cwiseMax(0.0);
 }
 
 // The hand's capsules as the surface terms assign points to them: the bones (finger 0..4,

@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <Eigen/Eigenvalues>
+
 #include <algorithm>
 #include <cstdio>
 #include <numbers>
@@ -163,22 +165,24 @@ TEST(HandFit, IntervalsCoverTheTruthAtTheirLevel) {
   EXPECT_LT(coverage, 0.995);
 }
 
-// Every view's landmarks moved by the same offset per landmark, drawn at the sizes shared_error.h
-// gives (its kind and its finger's true curl), then projected with pixel noise: the error no
-// residual shows.
+// Every view's landmarks moved by the same offsets, drawn from the covariance shared_error.h
+// gives (the kinds, their frames and correlations, each finger's true curl), then projected with
+// pixel noise: the error no residual shows.
 Observations project_with_shared_offsets(const std::vector<PosedCamera>& views,
                                          const HandParameters& truth, double noise_px,
                                          std::mt19937& rng) {
   const auto joints = joint_centres(truth, Handedness::kRight);
   std::array<double, 5> curl{};
   for (const JointId& j : measured_joints()) curl[static_cast<int>(j.finger)] += true_angle(truth, j);
-  const double palm = (joints[9] - joints[0]).norm();
+  // A square root of the covariance through its eigen-decomposition (it may be singular).
+  const Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eigen(shared_error_covariance(joints, curl));
+  const Eigen::MatrixXd root = eigen.eigenvectors() * eigen.eigenvalues().cwiseMax(0.0).cwiseSqrt().asDiagonal();
   std::normal_distribution<double> unit(0, 1), noise(0, noise_px);
+  Eigen::VectorXd z(63);
+  for (int i = 0; i < 63; ++i) z[i] = unit(rng);
+  const Eigen::VectorXd offsets = root * z;
   auto landmarks = predicted_landmarks(truth, Handedness::kRight);
-  for (int l = 0; l < 21; ++l) {
-    const double sd = shared_error_share(l, curl) * palm;
-    landmarks[l] += sd * Eigen::Vector3d{unit(rng), unit(rng), unit(rng)};
-  }
+  for (int l = 0; l < 21; ++l) landmarks[l] += offsets.segment<3>(3 * l);
   Observations out;
   for (int v = 0; v < static_cast<int>(views.size()); ++v) {
     for (int l = 0; l < 21; ++l) {
