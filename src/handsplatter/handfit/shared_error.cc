@@ -43,8 +43,8 @@ constexpr std::array<std::array<Correlation, 3>, 2> kCorrelation = {{
 
 // What the table and the correlations leave out (the axes' dependence on each other, the
 // digits' on each other) one factor makes up: the one that makes 95% of the WebXR record's
-// intervals hold the truth (bench/coverage.py on bench_rescore's tables,
-// BENCHMARKS.md "Intervals that cover"). MakeHuman's record took no part in it.
+// intervals hold the truth (bench/interval_factor.py on bench_rescore's tables, BENCHMARKS.md
+// "Intervals that cover"). MakeHuman's record took no part in it.
 constexpr double kIndependenceScale = 0.93;
 
 }  // namespace

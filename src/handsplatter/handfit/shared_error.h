@@ -8,17 +8,17 @@
 // (an MCP is misplaced along its bones, a curled PIP across them, and an angle feels an offset
 // along a bone far less than one across it) and are not independent (a finger's points sit on
 // its back together, so a DIP and its tip move together and the DIP angle hardly changes). The
-// three sizes depend on the kind of point and on how curled its finger is, the correlations
-// between a digit's four points on the axis; the hand fit propagates the offsets to each angle
-// through the angle's gradient with respect to the joint centres (hand_fit.cc).
+// three sizes depend on the kind of point and on how curled its finger is; a digit's four points
+// are correlated axis by axis. The hand fit propagates the offsets to each angle through the
+// angle's gradient with respect to the joint centres (hand_fit.cc).
 //
 // The sizes are the RMS of each component of the error of the landmark triangulated through the
 // true cameras against the true joint centre, as a share of the hand's palm length (wrist to
 // middle MCP), so that they hold for any hand's size and any reconstruction's scale; the
-// correlations the mean products of those components, each over its RMS; times one factor
-// (shared_error.cc). Both were estimated on the WebXR hand's
-// record cohort only (`bench/shared_error.py`, bench/records/2026-12-23/webxr), and coverage is
-// reported on MakeHuman's hand, which took no part (BENCHMARKS.md, "Intervals that cover").
+// correlations are the mean products of those components, each over its RMS; one factor scales
+// the whole (shared_error.cc). All were estimated on the WebXR hand's record cohort only
+// (`bench/shared_error.py`, bench/records/2026-12-24/correlated), and coverage is reported on
+// MakeHuman's hand, which took no part (BENCHMARKS.md, "Intervals that cover").
 #pragma once
 
 #include <Eigen/Core>
