@@ -12,9 +12,17 @@
 
 namespace hs::finetune {
 
-std::string_view tail_part_name(TailPart part) { return part == TailPart::kHead ? "head" : "tail"; }
+std::string_view tail_part_name(TailPart part) {
+  switch (part) {
+    case TailPart::kPoints: return "points";
+    case TailPart::kHead: return "head";
+    case TailPart::kTail: return "tail";
+  }
+  return "?";
+}
 
 std::optional<TailPart> tail_part_from_name(std::string_view name) {
+  if (name == "points") return TailPart::kPoints;
   if (name == "head") return TailPart::kHead;
   if (name == "tail") return TailPart::kTail;
   return std::nullopt;
@@ -286,9 +294,14 @@ LandmarkTailImpl::LandmarkTailImpl(const nn::Model& model, const TailGraph& grap
   }
   const char* names[] = {"landmarks", "presence", "handedness", "world"};
   for (std::size_t k = 0; k < 4; ++k) {
-    const bool trained = tail || k == 0;
+    const bool trained = tail || (k == 0 && part == TailPart::kHead);
     head_w_[k] = add(std::string(names[k]) + "_w", tensor_of(model, graph.head_w[k]), trained);
     head_b_[k] = add(std::string(names[k]) + "_b", tensor_of(model, graph.head_b[k]), trained);
+  }
+  if (part == TailPart::kPoints) {
+    const std::int64_t n = head_w_[0].size(0);
+    points_a_ = add("points_a", torch::eye(n), true);
+    points_c_ = add("points_c", torch::zeros({n}), true);
   }
 }
 
@@ -302,6 +315,7 @@ LandmarkTailImpl::Out LandmarkTailImpl::forward(const torch::Tensor& x) {
   }
   Out out;
   out.landmarks = torch::nn::functional::linear(pooled, head_w_[0], head_b_[0]);
+  if (part_ == TailPart::kPoints) out.landmarks = torch::nn::functional::linear(out.landmarks, points_a_, points_c_);
   out.presence = torch::nn::functional::linear(pooled, head_w_[1], head_b_[1]).squeeze(1);
   out.handedness = torch::nn::functional::linear(pooled, head_w_[2], head_b_[2]).squeeze(1);
   out.world = torch::nn::functional::linear(pooled, head_w_[3], head_b_[3]);
@@ -315,6 +329,12 @@ std::map<int, std::vector<float>> LandmarkTailImpl::constants() const {
     c[graph_.expand_b] = values_of(expand_b_);
     c[graph_.depthwise_w] = values_of(depthwise_w_.squeeze(1).permute({1, 2, 0}));
     c[graph_.depthwise_b] = values_of(depthwise_b_);
+  }
+  if (part_ == TailPart::kPoints) {
+    torch::NoGradGuard no_grad;
+    c[graph_.head_w[0]] = values_of(points_a_.matmul(head_w_[0]));
+    c[graph_.head_b[0]] = values_of(points_a_.matmul(head_b_[0]) + points_c_);
+    return c;
   }
   for (std::size_t k = 0; k < 4; ++k) {
     if (part_ == TailPart::kHead && k != 0) continue;

@@ -4,13 +4,17 @@
 // centres, and written back into the same graph (nn::Model::with_constants), so `handsplatter`
 // runs the result with no new runtime and at the same speed.
 //
-// Two parts can be trained (TailPart):
+// Three parts can be trained (TailPart):
+//   points a correction of MediaPipe's 21 points from those points alone (an affine map of the
+//         63 outputs, from the identity), the image seen only through them: the ablation that
+//         tells what the image adds. It folds into the landmark head (A W, A b + c), so the
+//         result is the same graph;
 //   head  the landmark head alone (fully connected, 1152 pooled features -> 63): the features
 //         MediaPipe learned on real photos stay exactly as they are;
 //   tail  the last block too (1 x 1 expansion 192 -> 1152, ReLU6, 3 x 3 depthwise, ReLU6, mean)
 //         and every head; the other heads (presence, handedness, world points) are distilled
 //         towards the base model's own outputs so that they keep meaning what they meant.
-// Both are pulled towards the base weights (an L2 penalty on the difference, "L2-SP"), for the
+// All are pulled towards the base weights (points: towards the identity) (an L2 penalty on the difference, "L2-SP"), for the
 // same reason. The points' z (depth) is distilled towards the base model's, as no truth here
 // is in MediaPipe's depth units.
 //
@@ -35,8 +39,8 @@
 
 namespace hs::finetune {
 
-enum class TailPart { kHead, kTail };
-std::string_view tail_part_name(TailPart part);  // "head", "tail"
+enum class TailPart { kPoints, kHead, kTail };
+std::string_view tail_part_name(TailPart part);  // "points", "head", "tail"
 std::optional<TailPart> tail_part_from_name(std::string_view name);
 HS_DESCRIBE_ENUM(TailPart, tail_part_name, tail_part_from_name)
 
@@ -69,7 +73,7 @@ TailGraph find_tail(const nn::Model& model);
 
 // The frozen network's outputs for a set of crops, with the base model's own outputs.
 struct Features {
-  torch::Tensor x;             // tail: [N, 192, 7, 7]; head: [N, 1152]
+  torch::Tensor x;             // tail: [N, 192, 7, 7]; points, head: [N, 1152]
   torch::Tensor landmarks;     // base model's [N, 63]
   torch::Tensor presence, handedness;   // base model's logits [N]
   torch::Tensor world;         // base model's [N, 63]
@@ -122,6 +126,7 @@ class LandmarkTailImpl : public torch::nn::Module {
   TailGraph graph_;
   torch::Tensor expand_w_, expand_b_, depthwise_w_, depthwise_b_;
   std::array<torch::Tensor, 4> head_w_, head_b_;
+  torch::Tensor points_a_, points_c_;   // points: landmarks = A (W x + b) + c
   std::vector<std::pair<torch::Tensor, torch::Tensor>> base_;   // (parameter, its base value)
 };
 TORCH_MODULE(LandmarkTail);

@@ -69,7 +69,7 @@ TEST_F(LandmarkTailTest, TorchTailReproducesTheInterpreter) {
   const fs::path dir = make_crops("hs_finetune_same", base, 0, 0);
   const auto crops = read_labels(dir);
   ASSERT_EQ(crops.size(), 6u);
-  for (TailPart part : {TailPart::kHead, TailPart::kTail}) {
+  for (TailPart part : {TailPart::kPoints, TailPart::kHead, TailPart::kTail}) {
     SCOPED_TRACE(std::string(tail_part_name(part)));
     const Features f = extract_features(base, dir, crops, TuneOptions{.part = part}, 1);
     LandmarkTail tail(base, find_tail(base), part);
@@ -87,68 +87,76 @@ TEST_F(LandmarkTailTest, TorchTailReproducesTheInterpreter) {
 TEST_F(LandmarkTailTest, GradientMatchesCentralDifferences) {
   const fs::path dir = make_crops("hs_finetune_grad", base, 4, -3);
   const auto crops = read_labels(dir);
-  Features f = extract_features(base, dir, crops, TuneOptions{.part = TailPart::kTail, .base_tips = false}, 1);
-  for (torch::Tensor* t : {&f.x, &f.landmarks, &f.presence, &f.handedness, &f.world, &f.target, &f.weight}) {
-    *t = t->to(torch::kFloat64);
-  }
-  LandmarkTail tail(base, find_tail(base), TailPart::kTail);
-  tail->to(torch::kFloat64);
-  const TuneOptions options{.part = TailPart::kTail, .huber_px = 3, .base_tips = false};
-  const torch::Tensor rows = torch::arange(6);
-  tail->zero_grad();
-  tune_loss(tail, f, rows, options).backward();
-  int checked = 0;
-  for (auto& p : tail->named_parameters()) {
-    if (!p.value().requires_grad()) continue;
-    torch::Tensor flat = p.value().view({-1});
-    for (std::int64_t i : {std::int64_t{0}, flat.size(0) / 3, flat.size(0) - 1}) {
-      const double h = 1e-5, analytic = p.value().grad().view({-1})[i].item<double>();
-      double at[2];
-      for (int s = 0; s < 2; ++s) {
-        torch::NoGradGuard no_grad;
-        const double old = flat[i].item<double>();
-        flat[i] = old + (s ? -h : h);
-        at[s] = tune_loss(tail, f, rows, options).item<double>();
-        flat[i] = old;
-      }
-      const double numeric = (at[0] - at[1]) / (2 * h);
-      EXPECT_NEAR(analytic, numeric, 1e-5 + 1e-3 * std::abs(numeric)) << p.key() << "[" << i << "]";
-      ++checked;
+  // The tail (12 trained tensors) and the points' correction (A and c), three entries each.
+  for (const auto& [part, tensors] : {std::pair{TailPart::kTail, 12}, std::pair{TailPart::kPoints, 2}}) {
+    SCOPED_TRACE(std::string(tail_part_name(part)));
+    Features f = extract_features(base, dir, crops, TuneOptions{.part = part, .base_tips = false}, 1);
+    for (torch::Tensor* t : {&f.x, &f.landmarks, &f.presence, &f.handedness, &f.world, &f.target, &f.weight}) {
+      *t = t->to(torch::kFloat64);
     }
+    LandmarkTail tail(base, find_tail(base), part);
+    tail->to(torch::kFloat64);
+    const TuneOptions options{.part = part, .huber_px = 3, .base_tips = false};
+    const torch::Tensor rows = torch::arange(6);
+    tail->zero_grad();
+    tune_loss(tail, f, rows, options).backward();
+    int checked = 0;
+    for (auto& p : tail->named_parameters()) {
+      if (!p.value().requires_grad()) continue;
+      torch::Tensor flat = p.value().view({-1});
+      for (std::int64_t i : {std::int64_t{0}, flat.size(0) / 3, flat.size(0) - 1}) {
+        const double h = 1e-5, analytic = p.value().grad().view({-1})[i].item<double>();
+        double at[2];
+        for (int s = 0; s < 2; ++s) {
+          torch::NoGradGuard no_grad;
+          const double old = flat[i].item<double>();
+          flat[i] = old + (s ? -h : h);
+          at[s] = tune_loss(tail, f, rows, options).item<double>();
+          flat[i] = old;
+        }
+        const double numeric = (at[0] - at[1]) / (2 * h);
+        EXPECT_NEAR(analytic, numeric, 1e-5 + 1e-3 * std::abs(numeric)) << p.key() << "[" << i << "]";
+        ++checked;
+      }
+    }
+    EXPECT_EQ(checked, 3 * tensors);
   }
-  EXPECT_EQ(checked, 3 * 12);
 }
 
 TEST_F(LandmarkTailTest, TrainingMovesThePointsAndTheWriteBackRunsAsTrained) {
-  // Targets 4 px right and 3 px up of what the base says: the head can learn that exactly.
+  // Targets 4 px right and 3 px up of what the base says: the head, and the points' own
+  // correction, can learn that exactly.
   const fs::path dir = make_crops("hs_finetune_train", base, 4, -3);
   const auto crops = read_labels(dir);
-  const TuneOptions options{.part = TailPart::kHead, .epochs = 150, .batch = 6, .learning_rate = 1e-3, .to_base = 0,
-                            .base_tips = false};
-  const Features f = extract_features(base, dir, crops, options, 1);
-  LandmarkTail tail(base, find_tail(base), TailPart::kHead);
-  const auto history = tune(tail, f, f, options);
-  ASSERT_EQ(history.size(), 150u);
-  EXPECT_LT(history.back().train, 0.2 * history.front().train);
+  for (TailPart part : {TailPart::kHead, TailPart::kPoints}) {
+    SCOPED_TRACE(std::string(tail_part_name(part)));
+    const TuneOptions options{.part = part, .epochs = 150, .batch = 6, .learning_rate = 1e-3, .to_base = 0,
+                              .base_tips = false};
+    const Features f = extract_features(base, dir, crops, options, 1);
+    LandmarkTail tail(base, find_tail(base), part);
+    const auto history = tune(tail, f, f, options);
+    ASSERT_EQ(history.size(), 150u);
+    EXPECT_LT(history.back().train, 0.2 * history.front().train);
 
-  const nn::Model tuned = nn::Model::from_bytes(base.with_constants(tail->constants()), "tuned.tflite");
-  const auto base_errors = summarize(crop_errors(base, dir, crops, 1));
-  const auto tuned_errors = summarize(crop_errors(tuned, dir, crops, 1));
-  EXPECT_NEAR(base_errors["all"]["visible"]["median_crop_px"].get<double>(), 5.0, 0.01);
-  EXPECT_LT(tuned_errors["all"]["visible"]["median_crop_px"].get<double>(), 1.0);
-  // The interpreter on the written model gives what torch computes (float16 weights apart).
-  nn::Interpreter interpreter(tuned, 1);
-  interpreter.prepare();
-  const std::vector<float> input = read_crop_input(dir, crops[0]);
-  std::copy(input.begin(), input.end(), interpreter.input(0).data.begin());
-  interpreter.invoke();
-  torch::NoGradGuard no_grad;
-  const torch::Tensor want = tail->forward(f.x.slice(0, 0, 1)).landmarks[0];
-  for (int k = 0; k < 63; ++k) {
-    EXPECT_NEAR(interpreter.output("Identity").data[static_cast<std::size_t>(k)], want[k].item<float>(), 0.05) << k;
+    const nn::Model tuned = nn::Model::from_bytes(base.with_constants(tail->constants()), "tuned.tflite");
+    const auto base_errors = summarize(crop_errors(base, dir, crops, 1));
+    const auto tuned_errors = summarize(crop_errors(tuned, dir, crops, 1));
+    EXPECT_NEAR(base_errors["all"]["visible"]["median_crop_px"].get<double>(), 5.0, 0.01);
+    EXPECT_LT(tuned_errors["all"]["visible"]["median_crop_px"].get<double>(), 1.0);
+    // The interpreter on the written model gives what torch computes (float16 weights apart).
+    nn::Interpreter interpreter(tuned, 1);
+    interpreter.prepare();
+    const std::vector<float> input = read_crop_input(dir, crops[0]);
+    std::copy(input.begin(), input.end(), interpreter.input(0).data.begin());
+    interpreter.invoke();
+    torch::NoGradGuard no_grad;
+    const torch::Tensor want = tail->forward(f.x.slice(0, 0, 1)).landmarks[0];
+    for (int k = 0; k < 63; ++k) {
+      EXPECT_NEAR(interpreter.output("Identity").data[static_cast<std::size_t>(k)], want[k].item<float>(), 0.05) << k;
+    }
+    // The other heads were not trained and are the base's bytes.
+    EXPECT_EQ(tail->constants().size(), 2u);
   }
-  // The other heads were not trained and are the base's bytes.
-  EXPECT_EQ(tail->constants().size(), 2u);
 }
 
 TEST(Labels, MalformedLinesAreErrorsNamingTheLine) {
