@@ -134,13 +134,13 @@ TEST_F(AppTest, ChangesNeedTheSessionsCsrfTokenAndThisServersOrigin) {
                  {{"Origin", "https://evil.example"}})
                 .status,
             403);
-  EXPECT_TRUE(store_->patients().empty());
+  EXPECT_TRUE(store_->patient_summaries().empty());
   EXPECT_EQ(send("POST", "/patients", admin_token_, {{"clinic_id", "A"}, {"csrf", admin_csrf_}}, {},
                  {{"Origin", "http://clinic.example:8080"}})
                 .status,
             303);
   EXPECT_EQ(send("POST", "/patients", admin_token_, {{"clinic_id", "B"}}, {}, {{"X-CSRF-Token", admin_csrf_}}).status, 303);
-  EXPECT_EQ(store_->patients().size(), 2u);
+  EXPECT_EQ(store_->patient_summaries().size(), 2u);
 }
 
 TEST_F(AppTest, AccountsAndTheAuditLogAreForAdministrators) {

@@ -78,7 +78,7 @@ TEST(Concurrency, ManyRequestsAtOnceKeepEveryRecord) {
   // All from one address: exactly the rate limit's five are tried, however they interleave.
   EXPECT_EQ(refused.load(), options.login_failures);
   EXPECT_EQ(limited.load(), kThreads * kEach - options.login_failures);
-  EXPECT_EQ(store.patients().size(), static_cast<std::size_t>(kThreads * kEach));
+  EXPECT_EQ(store.patient_summaries().size(), static_cast<std::size_t>(kThreads * kEach));
   EXPECT_EQ(store.visits(1).size(), static_cast<std::size_t>(kThreads));
   // The same eight photos in every visit: stored once.
   int stored = 0;

@@ -182,14 +182,6 @@ std::optional<Patient> Store::patient(std::int64_t id) {
   return Patient{s.integer(0), s.text(1), s.text(2), s.text(3)};
 }
 
-std::vector<Patient> Store::patients() {
-  std::lock_guard lock(mutex_);
-  Statement s = db_.prepare("SELECT id, clinic_id, name, created_at FROM patients ORDER BY clinic_id");
-  std::vector<Patient> out;
-  while (s.step()) out.push_back(Patient{s.integer(0), s.text(1), s.text(2), s.text(3)});
-  return out;
-}
-
 std::vector<PatientSummary> Store::patient_summaries() {
   std::lock_guard lock(mutex_);
   Statement s = db_.prepare(

@@ -107,7 +107,6 @@ class Store {
   // Patients. add_patient throws hs::Error when the clinic id is taken.
   std::int64_t add_patient(const std::string& clinic_id, const std::string& name);
   std::optional<Patient> patient(std::int64_t id);
-  std::vector<Patient> patients();
   // Every patient with their visit count and latest visit's date, in one query (the list page).
   std::vector<PatientSummary> patient_summaries();
 
