@@ -26,6 +26,12 @@ LEVELS = [0.50, 0.80, 0.90, 0.95]
 Z = {0.50: 0.6745, 0.80: 1.2816, 0.90: 1.6449, 0.95: 1.96}
 
 
+def read_truth(path):
+    """A truth_angles.csv: (subject, finger, joint) -> the true angle."""
+    return {(r["subject"], r["finger"], r["joint"]): float(r["angle_deg"])
+            for r in csv.DictReader(open(path)) if r["angle_deg"]}
+
+
 def poses(path):
     if os.path.isdir(path):
         out = {}
@@ -144,8 +150,7 @@ def main():
         if "=" not in args[i]:
             if i + 1 >= len(args) or "=" in args[i + 1]:
                 sys.exit(__doc__)
-            truth = {(r["subject"], r["finger"], r["joint"]): float(r["angle_deg"])
-                     for r in csv.DictReader(open(args[i])) if r["angle_deg"]}
+            truth = read_truth(args[i])
             pose_of = poses(args[i + 1])
             i += 2
             continue

@@ -4,7 +4,7 @@
     bench/interval_factor.py TABLE_FACTOR TRUTH SUBJECTS TABLE [TRUTH SUBJECTS TABLE]
 
 Each TABLE is bench_rescore's angles table of a cohort (TRUTH its truth_angles.csv, SUBJECTS
-its subjects.json), made with the factor TABLE_FACTOR in shared_error.cc. The shared SD scales
+its subjects.json or cohort folder, as bench/coverage.py reads them), made with the factor TABLE_FACTOR in shared_error.cc. The shared SD scales
 linearly with the factor, so one table gives the intervals at any factor: the first cohort's
 95% coverage fixes it (bisection), the second, if given, is scored at it (the held-out hand):
 coverage overall and per pose group, Spearman(width, |error|), the ok share, the median width
@@ -12,17 +12,16 @@ and the nominal 50/80/90/95% against observed. Joints that failed have no interv
 count (as in bench/coverage.py).
 """
 import csv
-import json
 import math
 import statistics
 import sys
 
-from coverage import LEVELS, Z, spearman
+from coverage import LEVELS, Z, poses, read_truth, spearman
 
 
 def load(truth_csv, subjects_json, table_csv, table_factor):
-    truth = {(r["subject"], r["finger"], r["joint"]): float(r["angle_deg"]) for r in csv.DictReader(open(truth_csv))}
-    pose = {s: v["pose"] for s, v in json.load(open(subjects_json)).items()}
+    truth = read_truth(truth_csv)
+    pose = poses(subjects_json)
     rows = []
     for r in csv.DictReader(open(table_csv)):
         key = (r["subject"], r["finger"], r["joint"])
