@@ -1,4 +1,5 @@
 // bench_skin_goniometer [--subjects N] [--spread DEG]
+// bench_skin_goniometer --cohort DIR [--at-bind]
 //
 // Which finger MCP angle is the clinician's? A goniometer's arms lie on the dorsal midlines of
 // the metacarpal and the proximal phalanx; synth's truth is the angle between the rig's own
@@ -11,6 +12,12 @@
 // the palm's radial axis is normal to. Prints per model and pose, over fingers and subjects, the
 // mean and SD of truth - skin and of angle code - skin (degrees): a difference that is the same
 // in every pose is a definition, one that moves with the pose is a measurement error.
+// With --cohort, each subject of a `synth-cohort` folder (or a folder of synth captures) is
+// posed again from its capture.json and the cohort's truth is printed as truth_angles.csv with
+// every finger MCP the skin's reading instead of the rig's (a subject whose re-posed truth
+// differs from its capture.json's is an error); with --at-bind, the rig's reading less the
+// difference rig - skin in the bind pose, where skinning bends no fold (a goniometer zeroed on
+// the unposed mesh).
 #include <Eigen/Eigenvalues>
 #include <Eigen/Geometry>
 #include <algorithm>
@@ -18,6 +25,9 @@
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
 #include <optional>
 #include <string>
 #include <vector>
@@ -29,6 +39,7 @@
 #include "handsplatter/synth/capture.h"
 #include "handsplatter/synth/hand_asset.h"
 #include "handsplatter/synth/pose.h"
+#include "handsplatter/synth/noise.h"
 #include "handsplatter/synth/rig.h"
 
 namespace {
@@ -86,6 +97,19 @@ double flexion_deg(Vector3d u, Vector3d v, const Vector3d& axis, const Vector3d&
   return sign * std::atan2(u.cross(v).dot(axis), u.dot(v)) * 180.0 / M_PI;
 }
 
+// The goniometer's reading of a finger's MCP on the posed skin, or nullopt where a dorsal line
+// has too few hits.
+std::optional<double> skin_mcp_deg(const hs::HandRig& rig, const hs::PosedHand& posed, hs::Finger finger) {
+  const Vector3d radial = (posed.joints[6] - posed.joints[21]).normalized();  // small -> index MCP
+  const int base = hs::finger_first_joint(finger);  // metacarpal base; base + 1 the MCP
+  const Vector3d palm_of_metacarpal = posed.posed_from_bind[base].linear() * rig.palmar_normal();
+  const Vector3d palm_of_proximal = posed.posed_from_bind[base + 1].linear() * rig.palmar_normal();
+  const auto metacarpal = dorsal_line(posed, rig.bind(), base, base + 1, palm_of_metacarpal);
+  const auto proximal = dorsal_line(posed, rig.bind(), base + 1, base + 2, palm_of_proximal);
+  if (!metacarpal || !proximal) return std::nullopt;
+  return flexion_deg(*metacarpal, *proximal, radial, palm_of_metacarpal);
+}
+
 struct Stat {
   double sum = 0, sum2 = 0;
   int n = 0;
@@ -106,6 +130,77 @@ double number(const std::string& text, const std::string& option) {
   return value;
 }
 
+// One subject's rows of that table (`file` its truth/capture.json).
+void print_skin_truth(const std::filesystem::path& subject, const std::filesystem::path& file, bool at_zero) {
+  using nlohmann::json;
+  std::ifstream in(file);
+  const json capture = json::parse(in, nullptr, false);
+  if (!capture.is_object()) throw hs::UsageError("not a JSON object", file.string());
+  const auto hand = hs::handedness_from_name(capture.at("hand").get<std::string>());
+  const auto model = hs::hand_mesh_from_name(capture.at("model").get<std::string>());
+  if (!hand || !model) throw hs::UsageError("unknown hand or model", file.string());
+  hs::SubjectShape shape;
+  shape.scale = capture.at("subject_scale").get<double>();
+  shape.anatomy = hs::resolve_anatomy(capture.at("anatomy_source").get<std::string>(),
+                                      hs::mix_hash(capture.at("seed").get<std::uint64_t>() + 105));
+  const hs::HandRig rig(hs::load_hand_asset(*hand, *model), shape);
+  hs::JointAngles requested;
+  const json& asked = capture.at("requested_angles_deg");
+  const json& stored = capture.at("truth_angles_deg");
+  for (int fi = 0; fi < hs::kFingerCount; ++fi) {
+    const auto finger = static_cast<hs::Finger>(fi);
+    const json& a = asked.at(std::string(hs::finger_name(finger)));
+    for (int s = 0; s < hs::kJointsPerFinger; ++s) {
+      requested.flexion[fi][s] = a.at(std::string(hs::joint_slot_name(finger, s))).get<double>();
+    }
+    requested.abduction[fi] = a.at("abduction").get<double>();
+  }
+  const hs::PosedHand posed = rig.pose(requested);
+  const hs::JointAngles truth = rig.measure(posed);
+  const hs::PosedHand bind = rig.pose(rig.bind_angles());
+  const hs::JointAngles bind_truth = rig.measure(bind);
+  const std::string name = subject.filename().string();
+  for (int fi = 0; fi < hs::kFingerCount; ++fi) {
+    const auto finger = static_cast<hs::Finger>(fi);
+    const json& t = stored.at(std::string(hs::finger_name(finger)));
+    for (int s = 0; s < hs::kJointsPerFinger; ++s) {
+      const std::string joint(hs::joint_slot_name(finger, s));
+      if (std::abs(t.at(joint).get<double>() - truth.flexion[fi][s]) > 1e-6) {
+        throw hs::UsageError("re-posed truth differs from the capture's at " + joint, file.string());
+      }
+      double angle = truth.flexion[fi][s];
+      if (fi > 0 && s == 0) {
+        const auto skin = skin_mcp_deg(rig, at_zero ? bind : posed, finger);
+        if (!skin) throw hs::UsageError("too few skin hits at the MCP", file.string());
+        angle = at_zero ? truth.flexion[fi][s] - (bind_truth.flexion[fi][s] - *skin) : *skin;
+      }
+      std::printf("%s,%s,%s,%s,%.4f\n", name.c_str(), capture.at("hand").get<std::string>().c_str(),
+                  std::string(hs::finger_name(finger)).c_str(), joint.c_str(), angle);
+    }
+  }
+}
+
+// The truth of every subject of `dir` with the finger MCPs read on the skin, as truth_angles.csv.
+int skin_truth(const std::filesystem::path& dir, bool at_zero) {
+  namespace fs = std::filesystem;
+  std::vector<fs::path> subjects;
+  for (const auto& e : fs::directory_iterator(dir)) {
+    if (fs::exists(e.path() / "truth" / "capture.json")) subjects.push_back(e.path());
+  }
+  if (subjects.empty()) throw hs::UsageError("no subject with truth/capture.json in " + dir.string(), "--cohort");
+  std::sort(subjects.begin(), subjects.end());
+  std::printf("subject,hand,finger,joint,angle_deg\n");
+  for (const fs::path& subject : subjects) {
+    const fs::path file = subject / "truth" / "capture.json";
+    try {
+      print_skin_truth(subject, file, at_zero);
+    } catch (const nlohmann::json::exception& e) {
+      throw hs::UsageError(std::string("malformed capture: ") + e.what(), file.string());
+    }
+  }
+  return 0;
+}
+
 int run(int argc, char** argv) {
   int subjects = 4;
   double spread = 5;
@@ -113,10 +208,14 @@ int run(int argc, char** argv) {
     const std::string arg = argv[i];
     if (arg == "--subjects" && i + 1 < argc) {
       subjects = static_cast<int>(number(argv[++i], arg));
+    } else if (arg == "--cohort" && i + 1 < argc) {
+      const std::filesystem::path dir = argv[++i];
+      const bool at_zero = i + 1 < argc && std::string(argv[i + 1]) == "--at-bind";
+      return skin_truth(dir, at_zero);
     } else if (arg == "--spread" && i + 1 < argc) {
       spread = number(argv[++i], arg);
     } else {
-      throw hs::UsageError("usage: bench_skin_goniometer [--subjects N] [--spread DEG]", arg);
+      throw hs::UsageError("usage: bench_skin_goniometer [--subjects N] [--spread DEG] | --cohort DIR [--at-bind]", arg);
     }
   }
   if (subjects < 1) throw hs::UsageError("needs at least one subject", "--subjects");
@@ -139,18 +238,13 @@ int run(int argc, char** argv) {
           const hs::JointAngles truth = rig.measure(posed);
           hs::HandLandmarks3 points;
           for (int l = 0; l < hs::kNumLandmarks; ++l) points[l] = posed.joints[hs::rig_joint_of_landmark(l)];
-          const Vector3d radial = (posed.joints[6] - posed.joints[21]).normalized();  // small -> index MCP
           for (int fi = 1; fi < hs::kFingerCount; ++fi) {
             const auto finger = static_cast<hs::Finger>(fi);
-            const int base = hs::finger_first_joint(finger);  // metacarpal base; base + 1 the MCP
-            const Vector3d palm_of_metacarpal = posed.posed_from_bind[base].linear() * rig.palmar_normal();
-            const Vector3d palm_of_proximal = posed.posed_from_bind[base + 1].linear() * rig.palmar_normal();
-            const auto metacarpal = dorsal_line(posed, rig.bind(), base, base + 1, palm_of_metacarpal);
-            const auto proximal = dorsal_line(posed, rig.bind(), base + 1, base + 2, palm_of_proximal);
             const auto code = hs::joint_angle_deg(points, {finger, hs::Joint::kMCP},
                                                   hs::AngleDefinition::kAnatomical, hand);
-            if (!metacarpal || !proximal || !code) continue;
-            const double skin = flexion_deg(*metacarpal, *proximal, radial, palm_of_metacarpal);
+            const auto skin_reading = skin_mcp_deg(rig, posed, finger);
+            if (!skin_reading || !code) continue;
+            const double skin = *skin_reading;
             truth_minus_skin.add(truth.flexion[fi][0] - skin);
             code_minus_skin.add(*code - skin);
             all_truth.add(truth.flexion[fi][0] - skin);
