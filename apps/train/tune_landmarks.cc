@@ -1,4 +1,4 @@
-// tune_landmarks --train DIR... --validate DIR... --out MODEL.tflite [--part points|head|tail] [--report R.json]
+// tune_landmarks --train DIR... --validate DIR... --out MODEL.tflite [--part points|head|tail|net] [--report R.json]
 // Fine-tunes MediaPipe's full landmark model to put its 21 points at the joint centres of
 // labelled crops (landmark_crops' output; finetune/landmark_tail.h), writes the tuned .tflite and
 // reports the crop errors of the base and the tuned model on the validation crops.
@@ -83,8 +83,8 @@ int tune_main(int argc, char** argv) {
   app.add_option("--base", base_path, "The model to start from (default: the assets' hand_landmark_full.tflite)");
   app.add_option("--part", part,
                  "What to train: points (an affine correction of MediaPipe's points from the points alone), head (the "
-                 "landmark head) or tail (the last block and every head)")
-      ->check(CLI::IsMember({"points", "head", "tail"}))->capture_default_str();
+                 "landmark head), tail (the last block and every head) or net (the whole network)")
+      ->check(CLI::IsMember({"points", "head", "tail", "net"}))->capture_default_str();
   app.add_option("--epochs", options.epochs)->capture_default_str();
   app.add_option("--batch", options.batch)->capture_default_str();
   app.add_option("--learning-rate", options.learning_rate)->capture_default_str();

@@ -17,6 +17,7 @@ std::string_view tail_part_name(TailPart part) {
     case TailPart::kPoints: return "points";
     case TailPart::kHead: return "head";
     case TailPart::kTail: return "tail";
+    case TailPart::kNet: return "net";
   }
   return "?";
 }
@@ -25,6 +26,7 @@ std::optional<TailPart> tail_part_from_name(std::string_view name) {
   if (name == "points") return TailPart::kPoints;
   if (name == "head") return TailPart::kHead;
   if (name == "tail") return TailPart::kTail;
+  if (name == "net") return TailPart::kNet;
   return std::nullopt;
 }
 
@@ -124,6 +126,15 @@ Graph graph_of(const nn::Model& model) {
   return g;
 }
 
+// The constant behind a weight (a weight behind a DEQUANTIZE is that op's constant input), or
+// -1 when it is no constant.
+int constant_source(const Graph& g, int tensor) {
+  const int p = g.producer[static_cast<std::size_t>(tensor)];
+  const int source = p >= 0 && g.ops[static_cast<std::size_t>(p)].op == "DEQUANTIZE"
+                         ? g.ops[static_cast<std::size_t>(p)].inputs[0] : tensor;
+  return g.tensors[static_cast<std::size_t>(source)].constant ? source : -1;
+}
+
 }  // namespace
 
 TailGraph find_tail(const nn::Model& model) {
@@ -132,12 +143,9 @@ TailGraph find_tail(const nn::Model& model) {
     throw Error("not a tail this tool can train (1x1 conv, depthwise, mean, fully connected heads): " + what,
                 model.name());
   };
-  // A weight behind a DEQUANTIZE is that op's constant input.
   auto constant_of = [&](int tensor) {
-    const int p = g.producer[static_cast<std::size_t>(tensor)];
-    const int source = p >= 0 && g.ops[static_cast<std::size_t>(p)].op == "DEQUANTIZE"
-                           ? g.ops[static_cast<std::size_t>(p)].inputs[0] : tensor;
-    if (!g.tensors[static_cast<std::size_t>(source)].constant) fail("weight '" + g.tensors[static_cast<std::size_t>(tensor)].name + "' is not constant");
+    const int source = constant_source(g, tensor);
+    if (source < 0) fail("weight '" + g.tensors[static_cast<std::size_t>(tensor)].name + "' is not constant");
     return source;
   };
   auto producer_op = [&](int tensor, const std::string& op) -> const nn::OpInfo& {
@@ -195,6 +203,66 @@ TailGraph find_tail(const nn::Model& model) {
   return t;
 }
 
+std::vector<NetLayer> net_layers(const nn::Model& model, const TailGraph& graph) {
+  const Graph g = graph_of(model);
+  auto fail = [&](std::size_t o, const std::string& what) -> void {
+    throw Error("op " + std::to_string(o) + " (" + g.ops[o].op + " " + g.ops[o].options + "): " + what +
+                    "; the whole network can be trained only as convolutions, additions and a mean",
+                model.name());
+  };
+  std::vector<NetLayer> layers;
+  std::set<int> known = {model.inputs().at(0)};
+  for (std::size_t o = 0; o < g.ops.size(); ++o) {
+    const nn::OpInfo& op = g.ops[o];
+    if (op.op == "DEQUANTIZE") continue;
+    NetLayer layer;
+    layer.op = op.op;
+    layer.output = op.outputs.at(0);
+    const bool option_act_none = op.options.find("act=NONE") != std::string::npos;
+    layer.relu6 = op.options.find("act=RELU6") != std::string::npos;
+    if (op.op == "CONV_2D" || op.op == "DEPTHWISE_CONV_2D") {
+      if (op.options.find("padding=SAME") == std::string::npos || op.options.find("dilation=1x1") == std::string::npos ||
+          (op.op == "DEPTHWISE_CONV_2D" && op.options.find("multiplier=1") == std::string::npos) ||
+          (!layer.relu6 && !option_act_none)) {
+        fail(o, "options it cannot rebuild");
+      }
+      if (op.options.find("stride=2x2") != std::string::npos) {
+        layer.stride = 2;
+      } else if (op.options.find("stride=1x1") == std::string::npos) {
+        fail(o, "a stride other than 1 or 2");
+      }
+      layer.inputs = {op.inputs.at(0)};
+      layer.weights = constant_source(g, op.inputs.at(1));
+      layer.bias = op.inputs.size() > 2 && op.inputs[2] >= 0 ? constant_source(g, op.inputs[2]) : -1;
+      if (layer.weights < 0 || layer.bias < 0) fail(o, "weights or bias not constant");
+    } else if (op.op == "ADD") {
+      if (!option_act_none) fail(o, "an activation");
+      layer.inputs = {op.inputs.at(0), op.inputs.at(1)};
+    } else if (op.op == "MEAN") {
+      if (layer.output != graph.pooled) fail(o, "a mean that is not the pooling before the heads");
+      layer.inputs = {op.inputs.at(0)};
+    } else {
+      fail(o, "an op");
+    }
+    for (int t : layer.inputs) {
+      if (!known.count(t)) fail(o, "an input no earlier layer made");
+    }
+    known.insert(layer.output);
+    layers.push_back(layer);
+    if (layer.output == graph.pooled) break;
+  }
+  if (layers.empty() || layers.back().output != graph.pooled) {
+    throw Error("the network does not reach the pooling before the heads", model.name());
+  }
+  std::set<int> read_later;
+  for (auto it = layers.rbegin(); it != layers.rend(); ++it) {
+    for (int t : it->inputs) {
+      if (read_later.insert(t).second) it->freed.push_back(t);
+    }
+  }
+  return layers;
+}
+
 namespace {
 
 torch::Tensor tensor_of(const nn::Model& model, int tensor) {
@@ -220,13 +288,15 @@ Features extract_features(const nn::Model& model, const std::filesystem::path& d
   const TailGraph tail = find_tail(model);
   const std::vector<nn::TensorInfo> tensors = model.tensors();
   const int keep = part == TailPart::kTail ? tail.cut : tail.pooled;
-  const std::string keep_name = tensors[static_cast<std::size_t>(keep)].name;
+  const std::string keep_name = part == TailPart::kNet ? std::string() : tensors[static_cast<std::size_t>(keep)].name;
   std::array<std::string, 4> head_names;
   for (std::size_t k = 0; k < 4; ++k) head_names[k] = tensors[static_cast<std::size_t>(tail.head_out[k])].name;
 
   const auto n = static_cast<std::int64_t>(crops.size());
   Features f;
-  f.x = part == TailPart::kTail ? torch::zeros({n, 192, 7, 7}) : torch::zeros({n, 1152});
+  f.x = part == TailPart::kNet    ? torch::zeros({n, 3, 224, 224})
+        : part == TailPart::kTail ? torch::zeros({n, 192, 7, 7})
+                                  : torch::zeros({n, 1152});
   f.landmarks = torch::zeros({n, 63});
   f.presence = torch::zeros({n});
   f.handedness = torch::zeros({n});
@@ -242,7 +312,7 @@ Features extract_features(const nn::Model& model, const std::filesystem::path& d
       torch::Tensor src = torch::from_blob(const_cast<float*>(out.data.data()), {static_cast<std::int64_t>(out.data.size())}, torch::kFloat32);
       dst.copy_(src.reshape(dst.sizes()));
     };
-    if (out.name == keep_name) {
+    if (!keep_name.empty() && out.name == keep_name) {
       if (part == TailPart::kTail) {
         torch::Tensor src = torch::from_blob(const_cast<float*>(out.data.data()), {7, 7, 192}, torch::kFloat32);
         f.x[row].copy_(src.permute({2, 0, 1}));
@@ -258,6 +328,9 @@ Features extract_features(const nn::Model& model, const std::filesystem::path& d
   for (const LabelledCrop& crop : crops) {
     const std::vector<float> input = read_crop_input(dir, crop);
     std::copy(input.begin(), input.end(), interpreter.input(0).data.begin());
+    if (part == TailPart::kNet) {
+      f.x[row].copy_(torch::from_blob(const_cast<float*>(input.data()), {224, 224, 3}, torch::kFloat32).permute({2, 0, 1}));
+    }
     interpreter.invoke();
     for (int l = 0; l < 21; ++l) {
       if (options.base_tips && l % 4 == 0 && l > 0) {
@@ -283,8 +356,20 @@ LandmarkTailImpl::LandmarkTailImpl(const nn::Model& model, const TailGraph& grap
     if (trained) base_.emplace_back(p, value.detach().clone());
     return p;
   };
-  const bool tail = part == TailPart::kTail;
-  if (tail) {
+  const bool tail = part == TailPart::kTail || part == TailPart::kNet;
+  if (part == TailPart::kNet) {
+    // OHWI -> OIHW; a depthwise 1HWC -> [C, 1, H, W].
+    layers_ = net_layers(model, graph);
+    for (const NetLayer& layer : layers_) {
+      if (layer.weights < 0) continue;
+      const torch::Tensor w = tensor_of(model, layer.weights);
+      const bool depthwise = layer.op == "DEPTHWISE_CONV_2D";
+      layer_w_[layer.weights] = add("w" + std::to_string(layer.weights),
+                                    w.permute(depthwise ? std::vector<std::int64_t>{3, 0, 1, 2}
+                                                        : std::vector<std::int64_t>{0, 3, 1, 2}).contiguous(), true);
+      layer_w_[layer.bias] = add("b" + std::to_string(layer.bias), tensor_of(model, layer.bias), true);
+    }
+  } else if (tail) {
     // [1152, 1, 1, 192] OHWI is [O, I, 1, 1] for a 1 x 1 kernel; [1, 3, 3, C] 1HWC -> [C, 1, 3, 3].
     const torch::Tensor ew = tensor_of(model, graph.expand_w);
     expand_w_ = add("expand_w", ew.reshape({ew.size(0), ew.size(3), 1, 1}).contiguous(), true);
@@ -305,8 +390,38 @@ LandmarkTailImpl::LandmarkTailImpl(const nn::Model& model, const TailGraph& grap
   }
 }
 
+torch::Tensor LandmarkTailImpl::pooled_by_layers(const torch::Tensor& x) const {
+  std::map<int, torch::Tensor> value = {{layers_.front().inputs.front(), x}};
+  for (const NetLayer& layer : layers_) {
+    const torch::Tensor& in = value.at(layer.inputs[0]);
+    torch::Tensor out;
+    if (layer.op == "ADD") {
+      out = in + value.at(layer.inputs[1]);
+    } else if (layer.op == "MEAN") {
+      out = in.mean({2, 3});
+    } else {
+      // SAME as TensorFlow pads it: the odd pixel after, not before.
+      const torch::Tensor& w = layer_w_.at(layer.weights);
+      std::vector<std::int64_t> pad;
+      for (int axis : {3, 2}) {
+        const std::int64_t size = in.size(axis), k = w.size(axis), s = layer.stride;
+        const std::int64_t total = std::max<std::int64_t>((size + s - 1) / s * s - s + k - size, 0);
+        pad.insert(pad.end(), {total / 2, total - total / 2});
+      }
+      const std::int64_t groups = layer.op == "DEPTHWISE_CONV_2D" ? in.size(1) : 1;
+      out = torch::nn::functional::conv2d(
+          torch::constant_pad_nd(in, pad), w,
+          torch::nn::functional::Conv2dFuncOptions().bias(layer_w_.at(layer.bias)).stride(layer.stride).groups(groups));
+    }
+    if (layer.relu6) out = torch::clamp(out, 0, 6);
+    for (int t : layer.freed) value.erase(t);
+    value[layer.output] = out;
+  }
+  return value.at(graph_.pooled);
+}
+
 LandmarkTailImpl::Out LandmarkTailImpl::forward(const torch::Tensor& x) {
-  torch::Tensor pooled = x;
+  torch::Tensor pooled = part_ == TailPart::kNet ? pooled_by_layers(x) : x;
   if (part_ == TailPart::kTail) {
     torch::Tensor h = torch::clamp(torch::conv2d(x, expand_w_, expand_b_), 0, 6);
     const std::int64_t k = depthwise_w_.size(2);
@@ -324,6 +439,13 @@ LandmarkTailImpl::Out LandmarkTailImpl::forward(const torch::Tensor& x) {
 
 std::map<int, std::vector<float>> LandmarkTailImpl::constants() const {
   std::map<int, std::vector<float>> c;
+  for (const NetLayer& layer : layers_) {
+    if (layer.weights < 0) continue;
+    const bool depthwise = layer.op == "DEPTHWISE_CONV_2D";
+    c[layer.weights] = values_of(layer_w_.at(layer.weights).permute(depthwise ? std::vector<std::int64_t>{1, 2, 3, 0}
+                                                                                : std::vector<std::int64_t>{0, 2, 3, 1}));
+    c[layer.bias] = values_of(layer_w_.at(layer.bias));
+  }
   if (part_ == TailPart::kTail) {
     c[graph_.expand_w] = values_of(expand_w_);   // [O, I, 1, 1] is OHWI already
     c[graph_.expand_b] = values_of(expand_b_);
@@ -363,7 +485,7 @@ torch::Tensor tune_loss(LandmarkTail& tail, const Features& data, const torch::T
   torch::Tensor loss = (huber * weight).sum() / weight.sum().clamp_min(1);
   const torch::Tensor base = data.landmarks.index_select(0, rows).reshape({-1, 21, 3});
   loss = loss + options.z_weight * (points.select(2, 2) - base.select(2, 2)).pow(2).mean() / d;
-  if (options.part == TailPart::kTail) {
+  if (options.part == TailPart::kTail || options.part == TailPart::kNet) {
     loss = loss + options.distill_weight *
                       ((out.presence - data.presence.index_select(0, rows)).pow(2).mean() +
                        (out.handedness - data.handedness.index_select(0, rows)).pow(2).mean() +
@@ -387,8 +509,9 @@ std::vector<EpochLoss> tune(LandmarkTail& tail, const Features& train, const Fea
     torch::NoGradGuard no_grad;
     const std::int64_t m = data.x.size(0);
     double sum = 0;
-    for (std::int64_t start = 0; start < m; start += 256) {
-      const std::int64_t end = std::min(m, start + 256);
+    const std::int64_t chunk = options.part == TailPart::kNet ? 32 : 256;   // whole crops: their activations
+    for (std::int64_t start = 0; start < m; start += chunk) {
+      const std::int64_t end = std::min(m, start + chunk);
       sum += tune_loss(tail, data, torch::arange(start, end), options).item<double>() * static_cast<double>(end - start);
     }
     return sum / static_cast<double>(m);

@@ -13,7 +13,10 @@
 //         MediaPipe learned on real photos stay exactly as they are;
 //   tail  the last block too (1 x 1 expansion 192 -> 1152, ReLU6, 3 x 3 depthwise, ReLU6, mean)
 //         and every head; the other heads (presence, handedness, world points) are distilled
-//         towards the base model's own outputs so that they keep meaning what they meant.
+//         towards the base model's own outputs so that they keep meaning what they meant;
+//   net   the whole network from the crop's pixels, every layer rebuilt in torch from the
+//         graph's own ops (the convolutions, depthwise convolutions, additions, the mean and the
+//         heads: anything else is an error naming the op), the other heads distilled as for tail.
 // All are pulled towards the base weights (points: towards the identity) (an L2 penalty on the difference, "L2-SP"), for the
 // same reason. The points' z (depth) is distilled towards the base model's, as no truth here
 // is in MediaPipe's depth units.
@@ -39,8 +42,8 @@
 
 namespace hs::finetune {
 
-enum class TailPart { kPoints, kHead, kTail };
-std::string_view tail_part_name(TailPart part);  // "points", "head", "tail"
+enum class TailPart { kPoints, kHead, kTail, kNet };
+std::string_view tail_part_name(TailPart part);  // "points", "head", "tail", "net"
 std::optional<TailPart> tail_part_from_name(std::string_view name);
 HS_DESCRIBE_ENUM(TailPart, tail_part_name, tail_part_from_name)
 
@@ -73,7 +76,7 @@ TailGraph find_tail(const nn::Model& model);
 
 // The frozen network's outputs for a set of crops, with the base model's own outputs.
 struct Features {
-  torch::Tensor x;             // tail: [N, 192, 7, 7]; points, head: [N, 1152]
+  torch::Tensor x;             // net: the crops [N, 3, 224, 224]; tail: [N, 192, 7, 7]; points, head: [N, 1152]
   torch::Tensor landmarks;     // base model's [N, 63]
   torch::Tensor presence, handedness;   // base model's logits [N]
   torch::Tensor world;         // base model's [N, 63]
@@ -108,6 +111,20 @@ struct TuneOptions {
 HS_DESCRIBE(TuneOptions, part, epochs, batch, learning_rate, to_base, huber_px, hidden_weight, z_weight,
             distill_weight, base_tips, seed)
 
+// One op of the network up to the mean, as `net` rebuilds it: CONV_2D and DEPTHWISE_CONV_2D
+// (padding SAME, no dilation, ReLU6 or no activation), ADD (no activation) and the MEAN over the
+// image; weights and biases are the constant tensors behind them (past their DEQUANTIZE).
+struct NetLayer {
+  std::string op;
+  std::vector<int> inputs;   // activation tensors
+  int output = -1, weights = -1, bias = -1, stride = 1;
+  bool relu6 = false;
+  std::vector<int> freed;    // activations no later layer reads
+};
+// The layers from the model's input to `graph.pooled`, in the graph's order; hs::Error naming
+// the model and the op for anything else.
+std::vector<NetLayer> net_layers(const nn::Model& model, const TailGraph& graph);
+
 // The trainable part, initialised with the model's weights.
 class LandmarkTailImpl : public torch::nn::Module {
  public:
@@ -127,6 +144,9 @@ class LandmarkTailImpl : public torch::nn::Module {
   torch::Tensor expand_w_, expand_b_, depthwise_w_, depthwise_b_;
   std::array<torch::Tensor, 4> head_w_, head_b_;
   torch::Tensor points_a_, points_c_;   // points: landmarks = A (W x + b) + c
+  std::vector<NetLayer> layers_;                // net
+  std::map<int, torch::Tensor> layer_w_;        // net: by the constant tensor each replaces
+  torch::Tensor pooled_by_layers(const torch::Tensor& x) const;
   std::vector<std::pair<torch::Tensor, torch::Tensor>> base_;   // (parameter, its base value)
 };
 TORCH_MODULE(LandmarkTail);

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <set>
 #include <opencv2/imgproc.hpp>
 
 #include "handsplatter/core/assets.h"
@@ -69,7 +70,7 @@ TEST_F(LandmarkTailTest, TorchTailReproducesTheInterpreter) {
   const fs::path dir = make_crops("hs_finetune_same", base, 0, 0);
   const auto crops = read_labels(dir);
   ASSERT_EQ(crops.size(), 6u);
-  for (TailPart part : {TailPart::kPoints, TailPart::kHead, TailPart::kTail}) {
+  for (TailPart part : {TailPart::kPoints, TailPart::kHead, TailPart::kTail, TailPart::kNet}) {
     SCOPED_TRACE(std::string(tail_part_name(part)));
     const Features f = extract_features(base, dir, crops, TuneOptions{.part = part}, 1);
     LandmarkTail tail(base, find_tail(base), part);
@@ -120,6 +121,102 @@ TEST_F(LandmarkTailTest, GradientMatchesCentralDifferences) {
       }
     }
     EXPECT_EQ(checked, 3 * tensors);
+  }
+}
+
+TEST_F(LandmarkTailTest, WholeNetworkGradientMatchesCentralDifferences) {
+  // The whole network (every layer from the pixels) in double precision on two crops: three
+  // entries each of the first convolution, a depthwise one at each stride, a projection feeding
+  // an addition and the landmark head. The step is small because thousands of ReLU6 units lie
+  // between a first layer's weight and the loss, and a larger one moves some across a kink.
+  const fs::path dir = make_crops("hs_finetune_net_grad", base, 4, -3);
+  const auto crops = read_labels(dir);
+  const TuneOptions options{.part = TailPart::kNet, .huber_px = 3, .base_tips = false};
+  Features f = extract_features(base, dir, crops, options, 1);
+  for (torch::Tensor* t : {&f.x, &f.landmarks, &f.presence, &f.handedness, &f.world, &f.target, &f.weight}) {
+    *t = t->to(torch::kFloat64);
+  }
+  const std::vector<NetLayer> layers = net_layers(base, find_tail(base));
+  ASSERT_EQ(layers.size(), 57u);   // 31 convolutions, 16 depthwise, 9 additions, the mean
+  TailGraph elsewhere = find_tail(base);
+  elsewhere.pooled = base.inputs()[0];   // a graph whose mean is not where the heads read
+  try {
+    net_layers(base, elsewhere);
+    ADD_FAILURE() << "no error";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("(MEAN"), std::string::npos) << e.what();
+  }
+  std::set<std::string> chosen = {"landmarks_w"};
+  int depthwise = 0;
+  for (std::size_t i = 0; i < layers.size(); ++i) {
+    const NetLayer& l = layers[i];
+    if (i == 0) chosen.insert("w" + std::to_string(l.weights));
+    if (l.op == "DEPTHWISE_CONV_2D" && (depthwise++ == 0 || (l.stride == 2 && depthwise > 5))) {
+      chosen.insert("w" + std::to_string(l.weights));
+    }
+    if (l.op == "ADD" && i > 0 && layers[i - 1].op == "CONV_2D" && chosen.size() < 6) {
+      chosen.insert("w" + std::to_string(layers[i - 1].weights));
+    }
+  }
+  LandmarkTail tail(base, find_tail(base), TailPart::kNet);
+  tail->to(torch::kFloat64);
+  const torch::Tensor rows = torch::arange(2);
+  tail->zero_grad();
+  tune_loss(tail, f, rows, options).backward();
+  int checked = 0;
+  for (auto& p : tail->named_parameters()) {
+    if (!chosen.count(p.key())) continue;
+    torch::Tensor flat = p.value().view({-1});
+    for (std::int64_t i : {std::int64_t{0}, flat.size(0) / 3, flat.size(0) - 1}) {
+      const double h = 1e-7, analytic = p.value().grad().view({-1})[i].item<double>();
+      double at[2];
+      for (int s = 0; s < 2; ++s) {
+        torch::NoGradGuard no_grad;
+        const double old = flat[i].item<double>();
+        flat[i] = old + (s ? -h : h);
+        at[s] = tune_loss(tail, f, rows, options).item<double>();
+        flat[i] = old;
+      }
+      const double numeric = (at[0] - at[1]) / (2 * h);
+      EXPECT_NEAR(analytic, numeric, 1e-5 + 1e-3 * std::abs(numeric)) << p.key() << "[" << i << "]";
+      ++checked;
+    }
+  }
+  EXPECT_EQ(checked, 3 * static_cast<int>(chosen.size()));
+  EXPECT_GE(chosen.size(), 5u);
+}
+
+TEST_F(LandmarkTailTest, WholeNetworkWriteBackRunsAsTrained) {
+  const fs::path dir = make_crops("hs_finetune_net_train", base, 4, -3);
+  const auto crops = read_labels(dir);
+  const TuneOptions options{.part = TailPart::kNet, .epochs = 3, .batch = 3, .learning_rate = 1e-4, .to_base = 0,
+                            .base_tips = false};
+  const Features f = extract_features(base, dir, crops, options, 1);
+  LandmarkTail tail(base, find_tail(base), TailPart::kNet);
+  const auto history = tune(tail, f, f, options);
+  ASSERT_EQ(history.size(), 3u);
+  EXPECT_LT(history.back().train, history.front().train);
+  // Every layer's weights and biases and all four heads are written back, and the same seed
+  // trains the same weights.
+  const auto constants = tail->constants();
+  EXPECT_EQ(constants.size(), 2u * (31 + 16) + 8);
+  LandmarkTail again(base, find_tail(base), TailPart::kNet);
+  tune(again, f, f, options);
+  EXPECT_TRUE(again->constants() == constants);
+  const nn::Model tuned = nn::Model::from_bytes(base.with_constants(tail->constants()), "tuned.tflite");
+  nn::Interpreter interpreter(tuned, 1);
+  interpreter.prepare();
+  torch::NoGradGuard no_grad;
+  for (int c : {0, 5}) {
+    const std::vector<float> input = read_crop_input(dir, crops[static_cast<std::size_t>(c)]);
+    std::copy(input.begin(), input.end(), interpreter.input(0).data.begin());
+    interpreter.invoke();
+    const auto out = tail->forward(f.x.slice(0, c, c + 1));
+    // float16 weights against torch's float32 through every layer
+    for (int k = 0; k < 63; ++k) {
+      EXPECT_NEAR(interpreter.output("Identity").data[static_cast<std::size_t>(k)], out.landmarks[0][k].item<float>(), 0.5) << k;
+    }
+    EXPECT_NEAR(interpreter.output("Identity_1").data[0], 1 / (1 + std::exp(-out.presence[0].item<double>())), 1e-2);
   }
 }
 
