@@ -47,5 +47,5 @@ crops random "3" 4 "$work"/random/subject_*
 crops validate "2" 1 "$c"/subject_1[7-9] "$c"/subject_20
 
 "$build/tools/tune_landmarks" --train "$work/crops_train" "$work/crops_random" --validate "$work/crops_validate" \
-  --part head --epochs 30 --seed 1 --threads 2 \
+  --part net --epochs 8 --batch 16 --learning-rate 1e-4 --seed 1 --threads 2 \
   --out "$work/hand_landmark_anatomical.tflite" --report "$work/report.json"

@@ -27,8 +27,9 @@ grep -q '"error"' /tmp/hs_cli_out.$$ && grep -q 'no_hand_320x240.jpg","width":32
   || { echo "FAIL: landmarks: error line or the later image missing"; cat /tmp/hs_cli_out.$$; fail=1; }
 tail -n 1 /tmp/hs_cli_err.$$ | grep -q "^handsplatter: 1 of 2 images could not be read" \
   || { echo "FAIL: landmarks: final error line"; cat /tmp/hs_cli_err.$$; fail=1; }
-# The anatomical model: the same hands (palm detector and presence are MediaPipe's), the same
-# world points, its own points: the joint centres, moved off MediaPipe's but on the hand.
+# The anatomical model: the same hands (the palm detector is MediaPipe's; presence, handedness
+# and world points were distilled towards MediaPipe's while its points were trained), its own
+# points: the joint centres, moved off MediaPipe's but on the hand.
 check "landmarks: anatomical, same hands as MediaPipe" 0 "$bin" landmarks --landmarks anatomical \
   "$own_images/two_hands_1165x427.jpg" "$own_images/no_hand_320x240.jpg"
 cp /tmp/hs_cli_out.$$ /tmp/hs_cli_anatomical.$$
@@ -39,7 +40,8 @@ import json, math, sys
 mp, an = ([json.loads(l) for l in open(p)] for p in sys.argv[1:])
 assert [len(r["hands"]) for r in mp] == [2, 0] and [len(r["hands"]) for r in an] == [2, 0], (mp, an)
 for a, b in zip(mp[0]["hands"], an[0]["hands"]):
-    assert a["handedness"] == b["handedness"] and a["world_landmarks"] == b["world_landmarks"]
+    assert a["handedness"]["label"] == b["handedness"]["label"], (a["handedness"], b["handedness"])
+    assert max(math.dist(p, q) for p, q in zip(a["world_landmarks"], b["world_landmarks"])) < 0.05  # metres
     palm = math.dist(a["landmarks"][0][:2], a["landmarks"][9][:2])
     moves = [math.dist(p[:2], q[:2]) / palm for p, q in zip(a["landmarks"], b["landmarks"])]
     assert 0.05 < moves[0] < 0.5, moves[0]                           # the wrist moves to the rig's wrist joint
