@@ -7,6 +7,7 @@
 #include <cmath>
 #include <filesystem>
 #include <fstream>
+#include <functional>
 #include <set>
 #include <opencv2/imgproc.hpp>
 
@@ -57,6 +58,34 @@ fs::path make_crops(const std::string& name, const nn::Model& base, double dx, d
   return dir;
 }
 
+// The loss's gradient against central differences (step h) at three entries (first, a third
+// in, last) of every trained parameter `check` names; returns how many entries it checked.
+int check_gradient(LandmarkTail& tail, const Features& f, const torch::Tensor& rows, const TuneOptions& options,
+                   double h, const std::function<bool(const std::string&)>& check) {
+  tail->zero_grad();
+  tune_loss(tail, f, rows, options).backward();
+  int checked = 0;
+  for (auto& p : tail->named_parameters()) {
+    if (!p.value().requires_grad() || !check(p.key())) continue;
+    torch::Tensor flat = p.value().view({-1});
+    for (std::int64_t i : {std::int64_t{0}, flat.size(0) / 3, flat.size(0) - 1}) {
+      const double analytic = p.value().grad().view({-1})[i].item<double>();
+      double at[2];
+      for (int s = 0; s < 2; ++s) {
+        torch::NoGradGuard no_grad;
+        const double old = flat[i].item<double>();
+        flat[i] = old + (s ? -h : h);
+        at[s] = tune_loss(tail, f, rows, options).item<double>();
+        flat[i] = old;
+      }
+      const double numeric = (at[0] - at[1]) / (2 * h);
+      EXPECT_NEAR(analytic, numeric, 1e-5 + 1e-3 * std::abs(numeric)) << p.key() << "[" << i << "]";
+      ++checked;
+    }
+  }
+  return checked;
+}
+
 class LandmarkTailTest : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -99,27 +128,7 @@ TEST_F(LandmarkTailTest, GradientMatchesCentralDifferences) {
     tail->to(torch::kFloat64);
     const TuneOptions options{.part = part, .huber_px = 3, .base_tips = false};
     const torch::Tensor rows = torch::arange(6);
-    tail->zero_grad();
-    tune_loss(tail, f, rows, options).backward();
-    int checked = 0;
-    for (auto& p : tail->named_parameters()) {
-      if (!p.value().requires_grad()) continue;
-      torch::Tensor flat = p.value().view({-1});
-      for (std::int64_t i : {std::int64_t{0}, flat.size(0) / 3, flat.size(0) - 1}) {
-        const double h = 1e-5, analytic = p.value().grad().view({-1})[i].item<double>();
-        double at[2];
-        for (int s = 0; s < 2; ++s) {
-          torch::NoGradGuard no_grad;
-          const double old = flat[i].item<double>();
-          flat[i] = old + (s ? -h : h);
-          at[s] = tune_loss(tail, f, rows, options).item<double>();
-          flat[i] = old;
-        }
-        const double numeric = (at[0] - at[1]) / (2 * h);
-        EXPECT_NEAR(analytic, numeric, 1e-5 + 1e-3 * std::abs(numeric)) << p.key() << "[" << i << "]";
-        ++checked;
-      }
-    }
+    const int checked = check_gradient(tail, f, rows, options, 1e-5, [](const std::string&) { return true; });
     EXPECT_EQ(checked, 3 * tensors);
   }
 }
@@ -161,27 +170,8 @@ TEST_F(LandmarkTailTest, WholeNetworkGradientMatchesCentralDifferences) {
   LandmarkTail tail(base, find_tail(base), TailPart::kNet);
   tail->to(torch::kFloat64);
   const torch::Tensor rows = torch::arange(2);
-  tail->zero_grad();
-  tune_loss(tail, f, rows, options).backward();
-  int checked = 0;
-  for (auto& p : tail->named_parameters()) {
-    if (!chosen.count(p.key())) continue;
-    torch::Tensor flat = p.value().view({-1});
-    for (std::int64_t i : {std::int64_t{0}, flat.size(0) / 3, flat.size(0) - 1}) {
-      const double h = 1e-7, analytic = p.value().grad().view({-1})[i].item<double>();
-      double at[2];
-      for (int s = 0; s < 2; ++s) {
-        torch::NoGradGuard no_grad;
-        const double old = flat[i].item<double>();
-        flat[i] = old + (s ? -h : h);
-        at[s] = tune_loss(tail, f, rows, options).item<double>();
-        flat[i] = old;
-      }
-      const double numeric = (at[0] - at[1]) / (2 * h);
-      EXPECT_NEAR(analytic, numeric, 1e-5 + 1e-3 * std::abs(numeric)) << p.key() << "[" << i << "]";
-      ++checked;
-    }
-  }
+  const int checked = check_gradient(tail, f, rows, options, 1e-7,
+                                     [&](const std::string& name) { return chosen.count(name) > 0; });
   EXPECT_EQ(checked, 3 * static_cast<int>(chosen.size()));
   EXPECT_GE(chosen.size(), 5u);
 }
