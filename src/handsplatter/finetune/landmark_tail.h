@@ -2,7 +2,8 @@
 // network up to a cut is run by our own interpreter (nn/) and stays frozen; the part after it
 // is rebuilt in torch from the .tflite's own weights, trained to put the 21 points at the joint
 // centres, and written back into the same graph (nn::Model::with_constants), so `handsplatter`
-// runs the result with no new runtime and at the same speed.
+// runs the result with no new runtime and at the same speed. `net` has no cut: torch runs and
+// trains all of it from the crop's pixels.
 //
 // Three parts can be trained (TailPart):
 //   points a correction of MediaPipe's 21 points from those points alone (an affine map of the
