@@ -170,15 +170,9 @@ TailGraph find_tail(const nn::Model& model) {
   t.pooled = mean.outputs[0];
   const nn::OpInfo& depthwise = producer_op(mean.inputs[0], "DEPTHWISE_CONV_2D");
   relu6_same_stride1(depthwise);
-  t.depthwise_w = constant_of(depthwise.inputs[1]);
-  t.depthwise_b = constant_of(depthwise.inputs[2]);
   const nn::OpInfo& expand = producer_op(depthwise.inputs[0], "CONV_2D");
   relu6_same_stride1(expand);
-  t.expand_w = constant_of(expand.inputs[1]);
-  t.expand_b = constant_of(expand.inputs[2]);
   t.cut = expand.inputs[0];
-  const auto& ew = g.tensors[static_cast<std::size_t>(t.expand_w)].shape;
-  if (ew.size() != 4 || ew[1] != 1 || ew[2] != 1) fail("the expansion is not 1 x 1");
 
   const std::vector<int> outputs = model.outputs();
   if (outputs.size() != 4) fail("not four outputs");
@@ -203,16 +197,18 @@ TailGraph find_tail(const nn::Model& model) {
   return t;
 }
 
-std::vector<NetLayer> net_layers(const nn::Model& model, const TailGraph& graph) {
+std::vector<NetLayer> net_layers(const nn::Model& model, const TailGraph& graph, int from) {
   const Graph g = graph_of(model);
   auto fail = [&](std::size_t o, const std::string& what) -> void {
     throw Error("op " + std::to_string(o) + " (" + g.ops[o].op + " " + g.ops[o].options + "): " + what +
                     "; the whole network can be trained only as convolutions, additions and a mean",
                 model.name());
   };
+  const auto& readers = g.consumers.at(static_cast<std::size_t>(from));
+  if (readers.empty()) throw Error("no op reads '" + g.tensors[static_cast<std::size_t>(from)].name + "'", model.name());
   std::vector<NetLayer> layers;
-  std::set<int> known = {model.inputs().at(0)};
-  for (std::size_t o = 0; o < g.ops.size(); ++o) {
+  std::set<int> known = {from};
+  for (auto o = static_cast<std::size_t>(*std::min_element(readers.begin(), readers.end())); o < g.ops.size(); ++o) {
     const nn::OpInfo& op = g.ops[o];
     if (op.op == "DEQUANTIZE") continue;
     NetLayer layer;
@@ -278,6 +274,15 @@ torch::Tensor tensor_of(const nn::Model& model, int tensor) {
 std::vector<float> values_of(const torch::Tensor& t) {
   const torch::Tensor c = t.detach().contiguous().to(torch::kFloat32);
   return {c.data_ptr<float>(), c.data_ptr<float>() + c.numel()};
+}
+
+// A convolution's weights between the .tflite's layouts (OHWI; a depthwise 1HWC) and torch's
+// (OIHW; a depthwise [C, 1, H, W]), one pair so that reading and writing back cannot disagree.
+std::vector<std::int64_t> to_torch_order(bool depthwise) {
+  return depthwise ? std::vector<std::int64_t>{3, 0, 1, 2} : std::vector<std::int64_t>{0, 3, 1, 2};
+}
+std::vector<std::int64_t> to_tflite_order(bool depthwise) {
+  return depthwise ? std::vector<std::int64_t>{1, 2, 3, 0} : std::vector<std::int64_t>{0, 2, 3, 1};
 }
 
 }  // namespace
@@ -357,25 +362,15 @@ LandmarkTailImpl::LandmarkTailImpl(const nn::Model& model, const TailGraph& grap
     return p;
   };
   const bool tail = part == TailPart::kTail || part == TailPart::kNet;
-  if (part == TailPart::kNet) {
-    // OHWI -> OIHW; a depthwise 1HWC -> [C, 1, H, W].
-    layers_ = net_layers(model, graph);
+  if (tail) {
+    layers_ = net_layers(model, graph, part == TailPart::kNet ? model.inputs().at(0) : graph.cut);
     for (const NetLayer& layer : layers_) {
       if (layer.weights < 0) continue;
       const torch::Tensor w = tensor_of(model, layer.weights);
-      const bool depthwise = layer.op == "DEPTHWISE_CONV_2D";
       layer_w_[layer.weights] = add("w" + std::to_string(layer.weights),
-                                    w.permute(depthwise ? std::vector<std::int64_t>{3, 0, 1, 2}
-                                                        : std::vector<std::int64_t>{0, 3, 1, 2}).contiguous(), true);
+                                    w.permute(to_torch_order(layer.op == "DEPTHWISE_CONV_2D")).contiguous(), true);
       layer_w_[layer.bias] = add("b" + std::to_string(layer.bias), tensor_of(model, layer.bias), true);
     }
-  } else if (tail) {
-    // [1152, 1, 1, 192] OHWI is [O, I, 1, 1] for a 1 x 1 kernel; [1, 3, 3, C] 1HWC -> [C, 1, 3, 3].
-    const torch::Tensor ew = tensor_of(model, graph.expand_w);
-    expand_w_ = add("expand_w", ew.reshape({ew.size(0), ew.size(3), 1, 1}).contiguous(), true);
-    expand_b_ = add("expand_b", tensor_of(model, graph.expand_b), true);
-    depthwise_w_ = add("depthwise_w", tensor_of(model, graph.depthwise_w)[0].permute({2, 0, 1}).unsqueeze(1).contiguous(), true);
-    depthwise_b_ = add("depthwise_b", tensor_of(model, graph.depthwise_b), true);
   }
   const char* names[] = {"landmarks", "presence", "handedness", "world"};
   for (std::size_t k = 0; k < 4; ++k) {
@@ -421,13 +416,7 @@ torch::Tensor LandmarkTailImpl::pooled_by_layers(const torch::Tensor& x) const {
 }
 
 LandmarkTailImpl::Out LandmarkTailImpl::forward(const torch::Tensor& x) {
-  torch::Tensor pooled = part_ == TailPart::kNet ? pooled_by_layers(x) : x;
-  if (part_ == TailPart::kTail) {
-    torch::Tensor h = torch::clamp(torch::conv2d(x, expand_w_, expand_b_), 0, 6);
-    const std::int64_t k = depthwise_w_.size(2);
-    h = torch::clamp(torch::conv2d(h, depthwise_w_, depthwise_b_, 1, k / 2, 1, depthwise_w_.size(0)), 0, 6);
-    pooled = h.mean({2, 3});
-  }
+  const torch::Tensor pooled = layers_.empty() ? x : pooled_by_layers(x);
   Out out;
   out.landmarks = torch::nn::functional::linear(pooled, head_w_[0], head_b_[0]);
   if (part_ == TailPart::kPoints) out.landmarks = torch::nn::functional::linear(out.landmarks, points_a_, points_c_);
@@ -441,16 +430,8 @@ std::map<int, std::vector<float>> LandmarkTailImpl::constants() const {
   std::map<int, std::vector<float>> c;
   for (const NetLayer& layer : layers_) {
     if (layer.weights < 0) continue;
-    const bool depthwise = layer.op == "DEPTHWISE_CONV_2D";
-    c[layer.weights] = values_of(layer_w_.at(layer.weights).permute(depthwise ? std::vector<std::int64_t>{1, 2, 3, 0}
-                                                                                : std::vector<std::int64_t>{0, 2, 3, 1}));
+    c[layer.weights] = values_of(layer_w_.at(layer.weights).permute(to_tflite_order(layer.op == "DEPTHWISE_CONV_2D")));
     c[layer.bias] = values_of(layer_w_.at(layer.bias));
-  }
-  if (part_ == TailPart::kTail) {
-    c[graph_.expand_w] = values_of(expand_w_);   // [O, I, 1, 1] is OHWI already
-    c[graph_.expand_b] = values_of(expand_b_);
-    c[graph_.depthwise_w] = values_of(depthwise_w_.squeeze(1).permute({1, 2, 0}));
-    c[graph_.depthwise_b] = values_of(depthwise_b_);
   }
   if (part_ == TailPart::kPoints) {
     torch::NoGradGuard no_grad;

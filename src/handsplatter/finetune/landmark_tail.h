@@ -69,7 +69,6 @@ std::vector<float> read_crop_input(const std::filesystem::path& dir, const Label
 struct TailGraph {
   int cut = -1;            // tensor the frozen part ends in: the block's input [1, 7, 7, 192]
   int pooled = -1;         // the mean's output [1, 1152]
-  int expand_w = -1, expand_b = -1, depthwise_w = -1, depthwise_b = -1;   // constant tensors
   // landmarks, presence, handedness, world: weights, biases, the fully connected outputs
   std::array<int, 4> head_w{-1, -1, -1, -1}, head_b{-1, -1, -1, -1}, head_out{-1, -1, -1, -1};
 };
@@ -112,7 +111,7 @@ struct TuneOptions {
 HS_DESCRIBE(TuneOptions, part, epochs, batch, learning_rate, to_base, huber_px, hidden_weight, z_weight,
             distill_weight, base_tips, seed)
 
-// One op of the network up to the mean, as `net` rebuilds it: CONV_2D and DEPTHWISE_CONV_2D
+// One op of the network up to the mean, as `tail` and `net` rebuild it: CONV_2D and DEPTHWISE_CONV_2D
 // (padding SAME, no dilation, ReLU6 or no activation), ADD (no activation) and the MEAN over the
 // image; weights and biases are the constant tensors behind them (past their DEQUANTIZE).
 struct NetLayer {
@@ -122,9 +121,10 @@ struct NetLayer {
   bool relu6 = false;
   std::vector<int> freed;    // activations no later layer reads
 };
-// The layers from the model's input to `graph.pooled`, in the graph's order; hs::Error naming
-// the model and the op for anything else.
-std::vector<NetLayer> net_layers(const nn::Model& model, const TailGraph& graph);
+// The layers from tensor `from` (the model's input for `net`, `graph.cut` for `tail`) to
+// `graph.pooled`, in the graph's order; hs::Error naming the model and the op for anything else
+// (an op reading what no earlier layer made, e.g. a skip connection from before the cut).
+std::vector<NetLayer> net_layers(const nn::Model& model, const TailGraph& graph, int from);
 
 // The trainable part, initialised with the model's weights.
 class LandmarkTailImpl : public torch::nn::Module {
@@ -142,11 +142,10 @@ class LandmarkTailImpl : public torch::nn::Module {
  private:
   TailPart part_;
   TailGraph graph_;
-  torch::Tensor expand_w_, expand_b_, depthwise_w_, depthwise_b_;
   std::array<torch::Tensor, 4> head_w_, head_b_;
   torch::Tensor points_a_, points_c_;   // points: landmarks = A (W x + b) + c
-  std::vector<NetLayer> layers_;                // net
-  std::map<int, torch::Tensor> layer_w_;        // net: by the constant tensor each replaces
+  std::vector<NetLayer> layers_;                // tail, net: up to the mean
+  std::map<int, torch::Tensor> layer_w_;        // tail, net: by the constant tensor each replaces
   torch::Tensor pooled_by_layers(const torch::Tensor& x) const;
   std::vector<std::pair<torch::Tensor, torch::Tensor>> base_;   // (parameter, its base value)
 };

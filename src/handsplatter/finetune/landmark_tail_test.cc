@@ -4,10 +4,12 @@
 // the points to shifted targets; malformed labels are errors naming the line.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <iterator>
 #include <set>
 #include <opencv2/imgproc.hpp>
 
@@ -145,16 +147,28 @@ TEST_F(LandmarkTailTest, WholeNetworkGradientMatchesCentralDifferences) {
   for (torch::Tensor* t : {&f.x, &f.landmarks, &f.presence, &f.handedness, &f.world, &f.target, &f.weight}) {
     *t = t->to(torch::kFloat64);
   }
-  const std::vector<NetLayer> layers = net_layers(base, find_tail(base));
+  const TailGraph graph = find_tail(base);
+  const std::vector<NetLayer> layers = net_layers(base, graph, base.inputs()[0]);
   ASSERT_EQ(layers.size(), 57u);   // 31 convolutions, 16 depthwise, 9 additions, the mean
-  TailGraph elsewhere = find_tail(base);
+  // The tail is the same rebuild from the cut: the expansion, the depthwise and the mean.
+  const std::vector<NetLayer> tail_layers = net_layers(base, graph, graph.cut);
+  ASSERT_EQ(tail_layers.size(), 3u);
+  EXPECT_EQ(tail_layers[0].weights, layers[layers.size() - 3].weights);
+  auto expect_error = [&](const TailGraph& g, int from, const std::string& what) {
+    try {
+      net_layers(base, g, from);
+      ADD_FAILURE() << "no error for " << what;
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.what()).find(what), std::string::npos) << e.what();
+    }
+  };
+  TailGraph elsewhere = graph;
   elsewhere.pooled = base.inputs()[0];   // a graph whose mean is not where the heads read
-  try {
-    net_layers(base, elsewhere);
-    ADD_FAILURE() << "no error";
-  } catch (const Error& e) {
-    EXPECT_NE(std::string(e.what()).find("(MEAN"), std::string::npos) << e.what();
-  }
+  expect_error(elsewhere, base.inputs()[0], "(MEAN");
+  // Cut inside a residual block, the addition reads a skip connection from before the cut.
+  const auto add = std::find_if(layers.begin(), layers.end(), [](const NetLayer& l) { return l.op == "ADD"; });
+  ASSERT_NE(add, layers.end());
+  expect_error(graph, std::prev(add)->inputs[0], "an input no earlier layer made");
   std::set<std::string> chosen = {"landmarks_w"};
   int depthwise = 0;
   for (std::size_t i = 0; i < layers.size(); ++i) {
