@@ -157,8 +157,13 @@ void print_skin_truth(const std::filesystem::path& subject, const std::filesyste
   }
   const hs::PosedHand posed = rig.pose(requested);
   const hs::JointAngles truth = rig.measure(posed);
-  const hs::PosedHand bind = rig.pose(rig.bind_angles());
-  const hs::JointAngles bind_truth = rig.measure(bind);
+  // The bind pose only for a goniometer zeroed there.
+  std::optional<hs::PosedHand> bind;
+  std::optional<hs::JointAngles> bind_truth;
+  if (at_zero) {
+    bind = rig.pose(rig.bind_angles());
+    bind_truth = rig.measure(*bind);
+  }
   const std::string name = subject.filename().string();
   for (int fi = 0; fi < hs::kFingerCount; ++fi) {
     const auto finger = static_cast<hs::Finger>(fi);
@@ -170,9 +175,9 @@ void print_skin_truth(const std::filesystem::path& subject, const std::filesyste
       }
       double angle = truth.flexion[fi][s];
       if (fi > 0 && s == 0) {
-        const auto skin = skin_mcp_deg(rig, at_zero ? bind : posed, finger);
+        const auto skin = skin_mcp_deg(rig, at_zero ? *bind : posed, finger);
         if (!skin) throw hs::UsageError("too few skin hits at the MCP", file.string());
-        angle = at_zero ? truth.flexion[fi][s] - (bind_truth.flexion[fi][s] - *skin) : *skin;
+        angle = at_zero ? truth.flexion[fi][s] - (bind_truth->flexion[fi][s] - *skin) : *skin;
       }
       std::printf("%s,%s,%s,%s,%.4f\n", name.c_str(), capture.at("hand").get<std::string>().c_str(),
                   std::string(hs::finger_name(finger)).c_str(), joint.c_str(), angle);
