@@ -28,7 +28,8 @@ def load(truth_csv, subjects_json, table_csv, table_factor):
         if r["qc"] == "failed" or not r["angle_deg"] or key not in truth:
             continue
         rows.append({"error": float(r["angle_deg"]) - truth[key], "views": float(r["sd_views_deg"]),
-                     "shared": float(r["sd_shared_deg"]) / table_factor, "pose": pose[r["subject"]]})
+                     "shared": float(r["sd_shared_deg"]) / table_factor, "pose": pose[r["subject"]],
+                     "kind": ("thumb " if r["finger"] == "thumb" else "") + r["joint"]})
     return rows
 
 

@@ -140,7 +140,7 @@ int constant_source(const Graph& g, int tensor) {
 TailGraph find_tail(const nn::Model& model) {
   const Graph g = graph_of(model);
   auto fail = [&](const std::string& what) -> void {
-    throw Error("not a tail this tool can train (1x1 conv, depthwise, mean, fully connected heads): " + what,
+    throw Error("not a tail this tool can train (conv, depthwise, mean, fully connected heads): " + what,
                 model.name());
   };
   auto constant_of = [&](int tensor) {

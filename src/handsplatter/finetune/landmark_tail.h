@@ -65,7 +65,7 @@ std::vector<float> crop_input(const cv::Mat& rgb);
 std::vector<float> read_crop_input(const std::filesystem::path& dir, const LabelledCrop& crop);
 
 // Where the network is cut and what lies after it, found from the graph itself: hs::Error when
-// the model's tail is not conv 1x1 -> depthwise -> mean -> fully connected heads.
+// the model's tail is not conv -> depthwise -> mean -> fully connected heads.
 struct TailGraph {
   int cut = -1;            // tensor the frozen part ends in: the block's input [1, 7, 7, 192]
   int pooled = -1;         // the mean's output [1, 1152]

@@ -3,18 +3,13 @@
 with one factor per kind of angle (finger MCP, PIP, DIP, thumb MCP, IP) instead of one for all,
 each fitted to 95% on the first cohort, the second scored at them. Run with PYTHONPATH=bench.
 """
-import sys,csv,math,statistics
+import statistics
+import sys
+
 import interval_factor as I
 from coverage import spearman
-def load(truth,subj,table,tf):
-    T=I.read_truth(truth); P=I.poses(subj); rows=[]
-    for r in csv.DictReader(open(table)):
-        k=(r['subject'],r['finger'],r['joint'])
-        if r['qc']=='failed' or not r['angle_deg'] or k not in T: continue
-        kind=('thumb ' if r['finger']=='thumb' else '')+r['joint']
-        rows.append({'error':float(r['angle_deg'])-T[k],'views':float(r['sd_views_deg']),'shared':float(r['sd_shared_deg'])/tf,'pose':P[r['subject']],'kind':kind})
-    return rows
-tf=float(sys.argv[1]); est=load(*sys.argv[2:5],tf); held=load(*sys.argv[5:8],tf)
+
+tf=float(sys.argv[1]); est=I.load(*sys.argv[2:5],tf); held=I.load(*sys.argv[5:8],tf)
 kinds=sorted({r['kind'] for r in est})
 F={k:I.fit([r for r in est if r['kind']==k]) for k in kinds}
 print('factors',{k:round(v,2) for k,v in F.items()})
