@@ -38,6 +38,7 @@ void TuneOptions::check() const {
   if (!(huber_px > 0)) throw UsageError("--huber-px must be positive", "--huber-px");
   if (!(hidden_weight >= 0 && hidden_weight <= 1)) throw UsageError("--hidden-weight must lie in [0, 1]", "--hidden-weight");
   if (!(z_weight >= 0) || !(distill_weight >= 0)) throw UsageError("distillation weights must not be negative", "--z-weight");
+  if (from_scratch && part != TailPart::kNet) throw UsageError("--from-scratch trains the whole network: it needs --part net", "--from-scratch");
 }
 
 std::vector<LabelledCrop> read_labels(const std::filesystem::path& dir) {
@@ -453,6 +454,38 @@ torch::Tensor LandmarkTailImpl::distance_to_base() const {
   return d;
 }
 
+void LandmarkTailImpl::start_from_scratch() {
+  if (part_ != TailPart::kNet) throw UsageError("only the whole network can start from scratch", "--from-scratch");
+  torch::NoGradGuard no_grad;
+  // The additions' later-made input is a block's branch: zero there, each block starts as the
+  // identity, so the activations do not grow with depth (there is no normalisation to hold them).
+  std::set<int> branch_out;
+  std::map<int, std::size_t> made_by;
+  for (std::size_t i = 0; i < layers_.size(); ++i) {
+    const NetLayer& layer = layers_[i];
+    if (layer.op == "ADD") {
+      const int a = layer.inputs[0], b = layer.inputs[1];
+      branch_out.insert(made_by.count(a) > 0 && made_by.count(b) > 0 && made_by[a] < made_by[b] ? b : a);
+    }
+    made_by[layer.output] = i;
+  }
+  for (const NetLayer& layer : layers_) {
+    if (layer.weights < 0) continue;
+    torch::Tensor& w = layer_w_.at(layer.weights);
+    const double fan_in = static_cast<double>(w.size(1) * w.size(2) * w.size(3));   // OIHW; depthwise [C, 1, H, W]
+    const double gain = branch_out.count(layer.output) > 0 ? 0.0 : layer.relu6 ? 2.0 : 1.0;
+    w.normal_(0, std::sqrt(gain / fan_in));
+    layer_w_.at(layer.bias).zero_();
+  }
+  for (std::size_t k = 0; k < 4; ++k) {
+    head_w_[k].normal_(0, std::sqrt(1.0 / static_cast<double>(head_w_[k].size(1))));
+    head_b_[k].zero_();
+  }
+  // The points in crop pixels: x and y start at the crop's centre (224 / 2), z at 0.
+  head_b_[0].view({21, 3}).slice(1, 0, 2).fill_(112.0);
+  for (auto& [p, base] : base_) base.zero_();
+}
+
 torch::Tensor tune_loss(LandmarkTail& tail, const Features& data, const torch::Tensor& rows,
                         const TuneOptions& options) {
   const auto out = tail->forward(data.x.index_select(0, rows));
@@ -480,6 +513,7 @@ std::vector<EpochLoss> tune(LandmarkTail& tail, const Features& train, const Fea
                             const TuneOptions& options) {
   options.check();
   torch::manual_seed(options.seed);
+  if (options.from_scratch) tail->start_from_scratch();
   std::vector<torch::Tensor> trained;
   for (const auto& p : tail->parameters()) {
     if (p.requires_grad()) trained.push_back(p);

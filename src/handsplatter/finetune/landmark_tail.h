@@ -105,11 +105,16 @@ struct TuneOptions {
   // 15.4 deg with the base's tips against 10.9 with the rig's; BENCHMARKS "Landmarks at the
   // joints").
   bool base_tips = false;
+  // net only: the same graph, data and losses from random weights (seeded; He-normal, each
+  // residual branch's last convolution zero, the landmark biases at the crop's centre), with
+  // no base weights to pull towards, so `to_base` is a plain weight decay: the ablation that
+  // tells what MediaPipe's weights buy (issue 34).
+  bool from_scratch = false;
   std::uint64_t seed = 1;
   void check() const;             // hs::UsageError naming the option
 };
 HS_DESCRIBE(TuneOptions, part, epochs, batch, learning_rate, to_base, huber_px, hidden_weight, z_weight,
-            distill_weight, base_tips, seed)
+            distill_weight, base_tips, from_scratch, seed)
 
 // One op of the network up to the mean, as `tail` and `net` rebuild it: CONV_2D and DEPTHWISE_CONV_2D
 // (padding SAME, no dilation, ReLU6 or no activation), ADD (no activation) and the MEAN over the
@@ -138,6 +143,9 @@ class LandmarkTailImpl : public torch::nn::Module {
   std::map<int, std::vector<float>> constants() const;
   // sum over parameters of mean((theta - theta_base)^2)
   torch::Tensor distance_to_base() const;
+  // Draws every trained weight afresh from torch's generator (TuneOptions::from_scratch) and
+  // makes zero the base they are pulled towards; hs::UsageError unless the part is net.
+  void start_from_scratch();
 
  private:
   TailPart part_;
@@ -160,6 +168,7 @@ struct EpochLoss {
   double train = 0, validate = 0;   // mean loss without the L2-SP term
 };
 // Adam over shuffled batches (the order from `seed`); the validation loss after each epoch.
+// With `from_scratch` the tail's weights are drawn first, from the same seed.
 std::vector<EpochLoss> tune(LandmarkTail& tail, const Features& train, const Features& validate,
                             const TuneOptions& options);
 

@@ -224,6 +224,48 @@ TEST_F(LandmarkTailTest, WholeNetworkWriteBackRunsAsTrained) {
   }
 }
 
+TEST_F(LandmarkTailTest, FromScratchDrawsEveryWeightAfreshAndTrains) {
+  const fs::path dir = make_crops("hs_finetune_scratch", base, 4, -3);
+  const auto crops = read_labels(dir);
+  const TuneOptions options{.part = TailPart::kNet, .epochs = 2, .batch = 3, .learning_rate = 1e-3,
+                            .base_tips = false, .from_scratch = true};
+  const Features f = extract_features(base, dir, crops, options, 1);
+  LandmarkTail tail(base, find_tail(base), TailPart::kNet);
+  const auto before = tail->constants();
+  torch::manual_seed(5);
+  tail->start_from_scratch();
+  const auto drawn = tail->constants();
+  ASSERT_EQ(drawn.size(), before.size());
+  // No tensor keeps MediaPipe's values; the nine additions' branches start at zero; the pull
+  // is towards zero, i.e. the weights' own mean square.
+  for (const auto& [tensor, values] : drawn) EXPECT_NE(values, before.at(tensor)) << tensor;
+  int zero = 0;
+  for (const NetLayer& l : net_layers(base, find_tail(base), base.inputs()[0])) {
+    if (l.weights < 0) continue;
+    const auto& w = drawn.at(l.weights);
+    zero += std::all_of(w.begin(), w.end(), [](float v) { return v == 0; }) ? 1 : 0;
+  }
+  EXPECT_EQ(zero, 9);
+  torch::Tensor squares = torch::zeros({});
+  for (const auto& p : tail->parameters()) squares = squares + p.pow(2).mean();
+  EXPECT_NEAR(tail->distance_to_base().item<double>(), squares.item<double>(), 1e-6);
+  // Seeded: the same options train the same weights, another seed others.
+  const auto history = tune(tail, f, f, options);
+  EXPECT_LT(history.back().train, history.front().train);
+  LandmarkTail again(base, find_tail(base), TailPart::kNet), other(base, find_tail(base), TailPart::kNet);
+  tune(again, f, f, options);
+  TuneOptions seeded = options;
+  seeded.seed = 2;
+  tune(other, f, f, seeded);
+  EXPECT_TRUE(again->constants() == tail->constants());
+  EXPECT_FALSE(other->constants() == tail->constants());
+  LandmarkTail head(base, find_tail(base), TailPart::kHead);
+  EXPECT_THROW(head->start_from_scratch(), UsageError);
+  TuneOptions wrong = options;
+  wrong.part = TailPart::kHead;
+  EXPECT_THROW(wrong.check(), UsageError);
+}
+
 TEST_F(LandmarkTailTest, TrainingMovesThePointsAndTheWriteBackRunsAsTrained) {
   // Targets 4 px right and 3 px up of what the base says: the head, and the points' own
   // correction, can learn that exactly.
