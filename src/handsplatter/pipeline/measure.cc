@@ -688,6 +688,20 @@ MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::fil
   return result;
 }
 
+// What a run writes beside its stages. The last run's are removed before a run starts, so that
+// a run that fails (e.g. two hands in the photos) leaves no results that look like its own; the
+// stages stay, for reuse.
+constexpr std::array<const char*, 5> kResultFiles = {"result.json", "report.html", "angles.csv", "angles_all.csv",
+                                                      "joints.ply"};
+
+void remove_previous_results(const std::filesystem::path& root) {
+  for (const char* name : kResultFiles) {
+    std::error_code ec;
+    std::filesystem::remove(root / name, ec);
+    if (ec) throw Error("cannot remove the last run's results: " + ec.message(), (root / name).string());
+  }
+}
+
 }  // namespace
 
 MeasureResult run_measure(const std::filesystem::path& photos, const std::filesystem::path& out,
@@ -703,6 +717,7 @@ MeasureResult run_measure(const std::filesystem::path& photos, const std::filesy
                      out.string());
   }
   RunState s(out_abs);
+  remove_previous_results(out_abs);
   std::vector<std::filesystem::path> candidates;
   if (video) {
     candidates.push_back(photos_abs);

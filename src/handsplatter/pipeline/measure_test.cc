@@ -207,6 +207,11 @@ TEST(Measure, RefusesTooFewRegisteredViews) {
     const std::string name = "view_00" + std::to_string(v) + ".png";
     std::filesystem::copy_file(capture() / "images" / name, photos / name);
   }
+  // An earlier run's results in the folder: a failed run must not leave them looking like its own.
+  std::filesystem::create_directories(out);
+  for (const char* name : {"result.json", "report.html", "angles.csv", "angles_all.csv", "joints.ply"}) {
+    std::ofstream(out / name) << "the run before\n";
+  }
   try {
     run_measure(photos, out, quick_options());
     FAIL();
@@ -214,6 +219,9 @@ TEST(Measure, RefusesTooFewRegisteredViews) {
     EXPECT_NE(e.what_part().find("5 of 5 views have camera poses"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(out / "poses"));  // no stage that looks complete
+  for (const char* name : {"result.json", "report.html", "angles.csv", "angles_all.csv", "joints.ply"}) {
+    EXPECT_FALSE(std::filesystem::exists(out / name)) << name;
+  }
 }
 
 // Photos of the table without the hand (the capture's hand painted out with the table's
