@@ -7,6 +7,7 @@
 
 #include <cmath>
 #include <algorithm>
+#include <array>
 #include <fstream>
 #include <sstream>
 
@@ -208,10 +209,9 @@ TEST(Measure, RefusesTooFewRegisteredViews) {
     std::filesystem::copy_file(capture() / "images" / name, photos / name);
   }
   // An earlier run's results in the folder: a failed run must not leave them looking like its own.
+  const std::array<const char*, 5> results = {"result.json", "report.html", "angles.csv", "angles_all.csv", "joints.ply"};
   std::filesystem::create_directories(out);
-  for (const char* name : {"result.json", "report.html", "angles.csv", "angles_all.csv", "joints.ply"}) {
-    std::ofstream(out / name) << "the run before\n";
-  }
+  for (const char* name : results) std::ofstream(out / name) << "the run before\n";
   try {
     run_measure(photos, out, quick_options());
     FAIL();
@@ -219,9 +219,7 @@ TEST(Measure, RefusesTooFewRegisteredViews) {
     EXPECT_NE(e.what_part().find("5 of 5 views have camera poses"), std::string::npos) << e.what();
   }
   EXPECT_FALSE(std::filesystem::exists(out / "poses"));  // no stage that looks complete
-  for (const char* name : {"result.json", "report.html", "angles.csv", "angles_all.csv", "joints.ply"}) {
-    EXPECT_FALSE(std::filesystem::exists(out / name)) << name;
-  }
+  for (const char* name : results) EXPECT_FALSE(std::filesystem::exists(out / name)) << name;
 }
 
 // Photos of the table without the hand (the capture's hand painted out with the table's
