@@ -83,12 +83,23 @@ HandAnatomy random_anatomy(std::uint64_t seed, AnatomyPopulation population) {
     while (std::abs(z) > kTruncateSd) z = gauss(rng);
     return 1.0 + sd * z;
   };
+  // kWide: one factor per bone of the four fingers (their metacarpals, proximal phalanges, ...)
+  // and one per thumb bone, on top of the published spread: the same bone of neighbouring
+  // fingers scaled apart tears the web between them.
+  std::array<std::array<double, kMaxBonesPerFinger>, 2> wide{};
+  for (auto& digit : wide) digit.fill(1.0);
+  if (population == AnatomyPopulation::kWide) {
+    std::uniform_real_distribution<double> uniform(1.0 - kWideLength, 1.0 + kWideLength);
+    for (auto& digit : wide) {
+      for (double& factor : digit) factor = uniform(rng);
+    }
+  }
   HandAnatomy a;
   const double child = population == AnatomyPopulation::kChild ? kChildGirth : 1.0;
   for (int f = 0; f < kFingerCount; ++f) {
     const Finger finger = static_cast<Finger>(f);
     for (int b = 0; b < bone_count(finger); ++b) {
-      a.bone_length[f][b] = draw(kLengthSd[f][b]);
+      a.bone_length[f][b] = wide[finger == Finger::kThumb ? 0 : 1][b] * draw(kLengthSd[f][b]);
       // The finger metacarpals' girth is the palm's; the thumb's metacarpal is a digit's.
       const bool palm = finger != Finger::kThumb && b == 0;
       a.girth[f][b] = palm ? 1.0 : child * draw(kGirthSd);
@@ -103,10 +114,11 @@ HandAnatomy resolve_anatomy(std::string_view spec, std::uint64_t seed) {
   if (spec == "default") return HandAnatomy{};
   if (spec == "random") return random_anatomy(seed, AnatomyPopulation::kAdult);
   if (spec == "child") return random_anatomy(seed, AnatomyPopulation::kChild);
+  if (spec == "wide") return random_anatomy(seed, AnatomyPopulation::kWide);
   const std::filesystem::path path(spec);
   if (path.extension() == ".json") return parse_anatomy_json(read_file(path), path.string());
   throw UsageError("unknown anatomy '" + std::string(spec) +
-                       "' (expected default, random, child or a .json file)",
+                       "' (expected default, random, child, wide or a .json file)",
                    "anatomy");
 }
 

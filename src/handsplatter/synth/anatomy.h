@@ -31,6 +31,7 @@ struct AnatomyFactorRange {
   double min, max;
 };
 inline constexpr AnatomyFactorRange kAnatomyFactorRange{0.6, 1.5};
+inline constexpr double kWideLength = 0.25;
 
 struct HandAnatomy {
   // [finger][bone], 1 = the rig's; the thumb's fourth entry is unused and stays 1.
@@ -44,13 +45,18 @@ struct HandAnatomy {
   bool is_identity() const;
 };
 
-enum class AnatomyPopulation { kAdult, kChild };
+enum class AnatomyPopulation { kAdult, kChild, kWide };
 
 // Independent draws of every factor around 1 with the published spreads; kChild also thickens
-// the fingers relative to their length as children's are.
+// the fingers relative to their length as children's are. kWide is training data, not a
+// population: an adult's draw with each bone's length times a factor uniform within
+// kWideLength of 1 (five or more times the published spread), one factor per kind of bone
+// shared by the four fingers and one per thumb bone, so that no ratio between the bones along a
+// digit tells a landmark network where a joint lies and it has to find the joint in the image.
 HandAnatomy random_anatomy(std::uint64_t seed, AnatomyPopulation population);
 
-// "default" (the rig), "random", "child" (random with children's proportions), or a .json file.
+// "default" (the rig), "random", "child" (random with children's proportions), "wide"
+// (AnatomyPopulation::kWide), or a .json file.
 // `seed` is used by the random choices.
 HandAnatomy resolve_anatomy(std::string_view spec, std::uint64_t seed);
 

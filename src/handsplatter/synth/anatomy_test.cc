@@ -123,12 +123,15 @@ TEST(Anatomy, PalmWidthAndGirthScaleWhatTheySay) {
 }
 
 TEST(Anatomy, RandomHandsKeepTheirSkinWhole) {
-  // Across random adults and children: no triangle turns inside out in the shaped bind pose, no
-  // edge stretches or shrinks to half or double (the worst are 1 mm edges in the webs between two
-  // fingers, whose two bones pull them apart differently), and the posed skin crosses itself no
-  // more often than the model's own proportions do, extended and relaxed. In a fist, thicker
-  // fingers press into each other and the palm (skinning knows no contact), so a few more
-  // crossings are allowed there.
+  // Across random adults, children and the wide training draws: no triangle turns inside out
+  // in the shaped bind pose, no edge stretches or shrinks to half or double (the worst are 1 mm
+  // edges in the webs between two fingers, whose two bones pull them apart differently), and
+  // the posed skin crosses itself no more often than the model's own proportions do, extended
+  // and relaxed. In a fist, thicker fingers press into each other and the palm (skinning knows
+  // no contact), so a few more crossings are allowed there. The wide training draws scale a
+  // digit's bones far apart, which pulls a few edges under 2 mm (the web between the ring and
+  // small fingers, the skin over the thumb's IP) to a quarter or 2.5 times their length; longer
+  // edges keep the same bounds.
   for (const auto& [model, hand] : {std::pair{HandMesh::kWebXR, Handedness::kLeft},
                                     std::pair{HandMesh::kWebXR, Handedness::kRight},
                                     std::pair{HandMesh::kMakeHuman, Handedness::kLeft}}) {
@@ -140,9 +143,11 @@ TEST(Anatomy, RandomHandsKeepTheirSkinWhole) {
     for (int p = 0; p < 3; ++p) {
       baseline_n[p] = crossing_edges(plain.pose(named_pose(poses[p], plain.bind_angles())).vertices, asset.faces);
     }
-    for (int k = 0; k < 4; ++k) {
+    for (int k = 0; k < 6; ++k) {
       SubjectShape shape;
-      shape.anatomy = random_anatomy(100 + k, k % 2 ? AnatomyPopulation::kChild : AnatomyPopulation::kAdult);
+      shape.anatomy = random_anatomy(100 + k, k >= 4  ? AnatomyPopulation::kWide
+                                              : k % 2 ? AnatomyPopulation::kChild
+                                                      : AnatomyPopulation::kAdult);
       const HandRig rig(asset, shape);
       for (std::size_t t = 0; t < asset.faces.size(); ++t) {
         const auto& f = asset.faces[t];
@@ -155,9 +160,10 @@ TEST(Anatomy, RandomHandsKeepTheirSkinWhole) {
         for (int e = 0; e < 3; ++e) {
           const double before = (asset.vertices[f[e]] - asset.vertices[f[(e + 1) % 3]]).norm();
           const double after = (rig.bind().vertices[f[e]] - rig.bind().vertices[f[(e + 1) % 3]]).norm();
+          const bool seam = k >= 4 && before < 2.0;
           if (before > 1e-6) {
-            EXPECT_GT(after / before, 0.5);
-            EXPECT_LT(after / before, 2.0);
+            EXPECT_GT(after / before, seam ? 0.2 : 0.5) << "edge of face " << t << " anatomy " << k;
+            EXPECT_LT(after / before, seam ? 2.5 : 2.0) << "edge of face " << t << " anatomy " << k;
           }
         }
       }
@@ -267,6 +273,36 @@ TEST(Anatomy, RandomDrawsAreSeededAndSpreadAsPublished) {
   EXPECT_NEAR(mean, 1.0, 0.01);
   EXPECT_NEAR(sd, 0.04, 0.008);
   EXPECT_NEAR(child_girth, 1.08, 0.02);
+}
+
+TEST(Anatomy, WideDrawsScaleEachKindOfBoneAndKeepTheAdultSpreadBetweenFingers) {
+  EXPECT_EQ(resolve_anatomy("wide", 5).bone_length, random_anatomy(5, AnatomyPopulation::kWide).bone_length);
+  EXPECT_NE(random_anatomy(6, AnatomyPopulation::kWide).bone_length,
+            random_anatomy(5, AnatomyPopulation::kWide).bone_length);
+  // A factor uniform within 25% per kind of bone: over draws its SD is 0.25 / sqrt(3) = 0.144
+  // (with the adult 4% on top, 0.149), proximal / middle phalanx ratios run from about 0.6 to
+  // 1.67 times the rig's, while neighbouring fingers' same bones stay within the adult spread of
+  // each other (what keeps the webs whole, RandomHandsKeepTheirSkinWhole); girth as an adult's.
+  double sum = 0, sum2 = 0, girth2 = 0, least_ratio = 2, most_ratio = 0, apart = 0;
+  const int n = 400;
+  for (int s = 0; s < n; ++s) {
+    const HandAnatomy w = random_anatomy(1000 + s, AnatomyPopulation::kWide);
+    check_anatomy(w, "wide draw");
+    const double v = w.bone_length[1][1];
+    sum += v;
+    sum2 += v * v;
+    girth2 += (w.girth[2][2] - 1.0) * (w.girth[2][2] - 1.0) / n;
+    least_ratio = std::min(least_ratio, w.bone_length[1][1] / w.bone_length[1][2]);
+    most_ratio = std::max(most_ratio, w.bone_length[1][1] / w.bone_length[1][2]);
+    apart = std::max(apart, std::abs(std::log(w.bone_length[1][1] / w.bone_length[2][1])));
+  }
+  const double mean = sum / n, sd = std::sqrt(sum2 / n - mean * mean);
+  EXPECT_NEAR(mean, 1.0, 0.02);
+  EXPECT_NEAR(sd, 0.149, 0.015);
+  EXPECT_NEAR(std::sqrt(girth2), 0.055, 0.01);
+  EXPECT_LT(least_ratio, 0.7);
+  EXPECT_GT(most_ratio, 1.4);
+  EXPECT_LT(apart, 2.5 * 0.04 * 2);
 }
 
 TEST(AnatomyFile, ReadsWhatItWritesAndNamesWhatIsWrong) {
