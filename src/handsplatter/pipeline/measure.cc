@@ -117,6 +117,17 @@ std::vector<StageKey> stage_keys(const MeasureOptions& options, const std::strin
 
 namespace {
 
+// What a run writes beside its stages. The last run's are removed before a run starts, so that
+// a run that fails (e.g. two hands in the photos) leaves no results that look like its own; the
+// stages stay, for reuse.
+constexpr const char* kResultJson = "result.json";
+constexpr const char* kReportHtml = "report.html";
+constexpr const char* kAnglesCsv = "angles.csv";
+constexpr const char* kAnglesAllCsv = "angles_all.csv";
+constexpr const char* kJointsPly = "joints.ply";
+constexpr std::array<const char*, 5> kResultFiles = {kResultJson, kReportHtml, kAnglesCsv,
+                                                      kAnglesAllCsv, kJointsPly};
+
 using Clock = std::chrono::steady_clock;
 
 double seconds_since(Clock::time_point start) {
@@ -653,8 +664,8 @@ MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::fil
     }
   }
   const auto root = s.workspace.root();
-  write_angles_csv(default_rows, root / "angles.csv");
-  write_angles_csv(all_rows, root / "angles_all.csv");
+  write_angles_csv(default_rows, root / kAnglesCsv);
+  write_angles_csv(all_rows, root / kAnglesAllCsv);
 
   std::vector<Eigen::Vector3f> joints;
   std::vector<std::array<std::uint8_t, 3>> colours;
@@ -664,7 +675,7 @@ MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::fil
     colours.push_back(p.excluded ? std::array<std::uint8_t, 3>{255, 0, 0}
                                  : std::array<std::uint8_t, 3>{255, 0, 255});
   }
-  write_point_ply(joints, colours, root / "joints.ply");
+  write_point_ply(joints, colours, root / kJointsPly);
   s.figures = report_figures(s.joint, s.images, default_estimate);
 
   for (const auto& r : default_rows) result.angles.push_back(result_angle(r));
@@ -687,12 +698,6 @@ MeasureResult stage_results(RunState& s, const MeasureOptions& o, const std::fil
   }
   return result;
 }
-
-// What a run writes beside its stages. The last run's are removed before a run starts, so that
-// a run that fails (e.g. two hands in the photos) leaves no results that look like its own; the
-// stages stay, for reuse.
-constexpr std::array<const char*, 5> kResultFiles = {"result.json", "report.html", "angles.csv", "angles_all.csv",
-                                                      "joints.ply"};
 
 void remove_previous_results(const std::filesystem::path& root) {
   for (const char* name : kResultFiles) {
@@ -754,8 +759,8 @@ MeasureResult run_measure(const std::filesystem::path& photos, const std::filesy
   result.timings_s = s.timings;
   result.stages_reused = s.reused;
   result.options = options;
-  write_text_atomic(out_abs / "result.json", measure_result_text(result));
-  write_text_atomic(out_abs / "report.html", measure_report_html(result, s.figures, report_cloud(s)));
+  write_text_atomic(out_abs / kResultJson, measure_result_text(result));
+  write_text_atomic(out_abs / kReportHtml, measure_report_html(result, s.figures, report_cloud(s)));
   return result;
 }
 
