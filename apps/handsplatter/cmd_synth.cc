@@ -101,7 +101,7 @@ void register_synth(CLI::App& app) {
       ->capture_default_str();
   add_bound(*cmd, "--anatomy", args->options.anatomy,
                   "Hand proportions: default (the model's), random (an adult's, drawn from "
-                  "--seed), child, wide (every bone within 25% of the model's: training data), or an "
+                  "--seed), child, wide (each kind of bone scaled by up to 25%: training data), or an "
                   "anatomy .json file")
       ->capture_default_str();
   add_bound(*cmd, "--hand", args->hand, "left or right")->capture_default_str();
@@ -144,7 +144,7 @@ void register_synth(CLI::App& app) {
       ->capture_default_str();
   add_bound(*ccmd, "--anatomy", c->anatomy,
                    "default (the model's proportions), random (adults'), child (children's), wide "
-                   "(every bone within 25% of the model's: a landmark network's training data)")
+                   "(each kind of bone scaled by up to 25%: a landmark network's training data)")
       ->capture_default_str();
   add_bound(*ccmd, "--first-capture", c->first_capture,
                    "Render from this capture on (2: only the retakes, for a cohort rendered "
