@@ -110,11 +110,16 @@ HandAnatomy random_anatomy(std::uint64_t seed, AnatomyPopulation population) {
   return a;
 }
 
+std::optional<HandAnatomy> named_anatomy(std::string_view name, std::uint64_t seed) {
+  if (name == "default") return HandAnatomy{};
+  if (name == "random") return random_anatomy(seed, AnatomyPopulation::kAdult);
+  if (name == "child") return random_anatomy(seed, AnatomyPopulation::kChild);
+  if (name == "wide") return random_anatomy(seed, AnatomyPopulation::kWide);
+  return std::nullopt;
+}
+
 HandAnatomy resolve_anatomy(std::string_view spec, std::uint64_t seed) {
-  if (spec == "default") return HandAnatomy{};
-  if (spec == "random") return random_anatomy(seed, AnatomyPopulation::kAdult);
-  if (spec == "child") return random_anatomy(seed, AnatomyPopulation::kChild);
-  if (spec == "wide") return random_anatomy(seed, AnatomyPopulation::kWide);
+  if (std::optional<HandAnatomy> named = named_anatomy(spec, seed)) return *named;
   const std::filesystem::path path(spec);
   if (path.extension() == ".json") return parse_anatomy_json(read_file(path), path.string());
   throw UsageError("unknown anatomy '" + std::string(spec) +

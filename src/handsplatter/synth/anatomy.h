@@ -17,6 +17,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <string>
 #include <string_view>
 
@@ -55,9 +56,12 @@ enum class AnatomyPopulation { kAdult, kChild, kWide };
 // digit tells a landmark network where a joint lies and it has to find the joint in the image.
 HandAnatomy random_anatomy(std::uint64_t seed, AnatomyPopulation population);
 
-// "default" (the rig), "random", "child" (random with children's proportions), "wide"
-// (AnatomyPopulation::kWide), or a .json file.
-// `seed` is used by the random choices.
+// The named anatomies: "default" (the rig), "random", "child" (random with children's
+// proportions) and "wide" (AnatomyPopulation::kWide); nullopt for any other name. `seed` is used
+// by the random choices.
+std::optional<HandAnatomy> named_anatomy(std::string_view name, std::uint64_t seed);
+
+// A named anatomy or a .json file.
 HandAnatomy resolve_anatomy(std::string_view spec, std::uint64_t seed);
 
 HandAnatomy parse_anatomy_json(const std::string& text, const std::string& where);

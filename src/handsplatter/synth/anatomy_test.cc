@@ -332,6 +332,10 @@ TEST(AnatomyFile, ReadsWhatItWritesAndNamesWhatIsWrong) {
   EXPECT_NE(message(R"({"palm_width": "wide"})").find("must be a number"), std::string::npos);
   EXPECT_NE(message(R"({"palm_thickness": 0.1})").find("palm_thickness"), std::string::npos);
   EXPECT_THROW(resolve_anatomy("huge", 1), UsageError);
+  // The names a cohort accepts are the named anatomies, not files.
+  for (const char* name : {"default", "random", "child", "wide"}) EXPECT_TRUE(named_anatomy(name, 1)) << name;
+  EXPECT_FALSE(named_anatomy("a.json", 1));
+  EXPECT_FALSE(named_anatomy("huge", 1));
 }
 
 }  // namespace

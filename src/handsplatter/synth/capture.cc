@@ -499,7 +499,7 @@ void write_cohort(const CohortOptions& c, const CaptureOptions& base, const fs::
   if (c.model != "webxr" && c.model != "makehuman" && c.model != "mixed") {
     throw OptionError("a cohort's hand model must be webxr, makehuman or mixed, not '" + c.model + "'", &c.model, "CohortOptions::model");
   }
-  if (c.anatomy != "default" && c.anatomy != "random" && c.anatomy != "child" && c.anatomy != "wide") {
+  if (!named_anatomy(c.anatomy, 0)) {
     throw OptionError("a cohort's anatomy must be default, random, child or wide, not '" + c.anatomy + "'", &c.anatomy, "CohortOptions::anatomy");
   }
   base.validate();
