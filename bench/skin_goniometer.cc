@@ -39,34 +39,13 @@
 #include "handsplatter/synth/capture.h"
 #include "handsplatter/synth/hand_asset.h"
 #include "handsplatter/synth/pose.h"
+#include "handsplatter/synth/ray_mesh.h"
 #include "handsplatter/synth/noise.h"
 #include "handsplatter/synth/rig.h"
 
 namespace {
 
 using Eigen::Vector3d;
-
-// Nearest hit of the ray o + t d (t > 0) on the mesh (Moller-Trumbore), or nullopt.
-std::optional<Vector3d> cast(const std::vector<Vector3d>& v, const std::vector<std::array<std::uint32_t, 3>>& faces,
-                             const Vector3d& o, const Vector3d& d) {
-  std::optional<double> best;
-  for (const auto& f : faces) {
-    const Vector3d e1 = v[f[1]] - v[f[0]], e2 = v[f[2]] - v[f[0]];
-    const Vector3d p = d.cross(e2);
-    const double det = e1.dot(p);
-    if (std::abs(det) < 1e-12) continue;
-    const Vector3d s = o - v[f[0]];
-    const double u = s.dot(p) / det;
-    if (u < 0 || u > 1) continue;
-    const Vector3d q = s.cross(e1);
-    const double w = d.dot(q) / det;
-    if (w < 0 || u + w > 1) continue;
-    const double t = e2.dot(q) / det;
-    if (t > 0 && (!best || t < *best)) best = t;
-  }
-  if (!best) return std::nullopt;
-  return o + *best * d;
-}
 
 // The skin's dorsal line over the middle of the bone a -> b, toward the palm along `palmar`:
 // the principal direction of the hits, oriented a -> b; nullopt with fewer than 5 hits.
@@ -75,7 +54,8 @@ std::optional<Vector3d> dorsal_line(const hs::PosedHand& posed, const hs::HandAs
   std::vector<Vector3d> hits;
   for (int k = 0; k <= 8; ++k) {
     const Vector3d c = posed.joints[a] + (0.3 + 0.05 * k) * (posed.joints[b] - posed.joints[a]);
-    if (auto h = cast(posed.vertices, bind.faces, c - 60.0 * palmar, palmar)) hits.push_back(*h);
+    const Vector3d o = c - 60.0 * palmar;
+    if (auto t = hs::nearest_hit(posed.vertices, bind.faces, o, palmar)) hits.push_back(o + *t * palmar);
   }
   if (hits.size() < 5) return std::nullopt;
   Vector3d mean = Vector3d::Zero();

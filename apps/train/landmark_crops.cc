@@ -1,5 +1,5 @@
 // landmark_crops OUT CAPTURE... [--seed S] [--copies N] [--shift F] [--scale F] [--rotation DEG]
-//                [--model full|lite]
+//                [--tips node|skin] [--model full|lite]
 // The training crops of synthetic captures (train/landmark_crops.h): OUT/crops/*.png and
 // OUT/labels.jsonl, every capture's crops in the order given. A tool of the training, not of
 // handsplatter.
@@ -25,6 +25,8 @@ int main(int argc, char** argv) {
   app.add_option("--shift", options.shift, "Jitter of the centre, SD in rect sides")->capture_default_str();
   app.add_option("--scale", options.scale, "Jitter of the side, SD of its log")->capture_default_str();
   app.add_option("--rotation", options.rotation_deg, "Jitter of the rotation, SD in degrees")->capture_default_str();
+  app.add_option("--tips", options.tips, "Fingertip labels: node (the rig's tip nodes) or skin (where the distal axis leaves the skin)")
+      ->check(CLI::IsMember({"node", "skin"}))->capture_default_str();
   app.add_option("--model", model, "Palm and landmark models that frame the crops")
       ->check(CLI::IsMember({"full", "lite"}))->capture_default_str();
   CLI11_PARSE(app, argc, argv);

@@ -586,4 +586,49 @@ std::vector<TrueViewLandmarks> read_true_landmarks(const fs::path& file) {
   return parse_true_landmarks(read_file(file), file.string());
 }
 
+const std::array<Eigen::Vector3d, kNumLandmarks>& TrueJoints::view(const std::string& image) const {
+  const auto it = per_view.find(image);
+  return it == per_view.end() ? mean : it->second;
+}
+
+namespace {
+
+std::array<Eigen::Vector3d, kNumLandmarks> points_xyz(const json& points, bool bare, const std::string& where) {
+  if (!points.is_array() || points.size() != kNumLandmarks) throw Error("does not hold 21 points", where);
+  std::array<Eigen::Vector3d, kNumLandmarks> out;
+  for (int l = 0; l < kNumLandmarks; ++l) {
+    const auto p = (bare ? points[l] : points[l].at("xyz")).get<std::array<double, 3>>();
+    if (!std::isfinite(p[0]) || !std::isfinite(p[1]) || !std::isfinite(p[2])) {
+      throw Error("point " + std::to_string(l) + " is not finite", where);
+    }
+    out[l] = {p[0], p[1], p[2]};
+  }
+  return out;
+}
+
+}  // namespace
+
+TrueJoints parse_true_joints(const std::string& joints3d, const std::string& view_poses, const std::string& where) {
+  TrueJoints out;
+  try {
+    const json root = synth_detail::parse_json_object(joints3d, where, "joints3d");
+    out.mean = points_xyz(root.at("mediapipe21"), false, where);
+    if (!view_poses.empty()) {
+      const json per = synth_detail::parse_json_object(view_poses, where, "view_poses");
+      for (const json& v : per.at("views")) {
+        out.per_view[v.at("image").get<std::string>()] = points_xyz(v.at("mediapipe21_xyz"), true, where);
+      }
+    }
+  } catch (const json::exception& e) {
+    throw Error(std::string("not a capture's joints: ") + e.what(), where);
+  }
+  return out;
+}
+
+TrueJoints read_true_joints(const fs::path& truth_dir) {
+  const fs::path views = truth_dir / "view_poses.json";
+  return parse_true_joints(read_file(truth_dir / "joints3d.json"), fs::exists(views) ? read_file(views) : "",
+                           truth_dir.string());
+}
+
 }  // namespace hs

@@ -28,6 +28,7 @@
 #include <array>
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -87,6 +88,19 @@ struct TrueViewLandmarks {
 // hs::Error naming it and what is wrong with it.
 std::vector<TrueViewLandmarks> parse_true_landmarks(const std::string& text, const std::string& where);
 std::vector<TrueViewLandmarks> read_true_landmarks(const std::filesystem::path& file);
+
+// A capture's true 21 points in 3-D (world mm, MediaPipe order): truth/joints3d.json's mean
+// pose, and, when the capture has tremor, each view's own (truth/view_poses.json, by image
+// name). `view(image)` is that view's, or the mean where the capture has no per-view poses.
+// From the files' texts (`view_poses` empty: none; `where` names them in errors) or the truth
+// folder; hs::Error naming the file and what is wrong with it.
+struct TrueJoints {
+  std::array<Eigen::Vector3d, kNumLandmarks> mean;
+  std::map<std::string, std::array<Eigen::Vector3d, kNumLandmarks>> per_view;
+  const std::array<Eigen::Vector3d, kNumLandmarks>& view(const std::string& image) const;
+};
+TrueJoints parse_true_joints(const std::string& joints3d, const std::string& view_poses, const std::string& where);
+TrueJoints read_true_joints(const std::filesystem::path& truth_dir);
 
 struct CohortOptions {
   int n = 20;

@@ -180,6 +180,48 @@ TEST(TrueLandmarks, RefusesMalformedFilesNamingThem) {
   }
 }
 
+TEST(TrueJoints, ReadsEachViewsPoseAndRefusesMalformedFilesNamingThem) {
+  json joints = {{"mediapipe21", json::array()}};
+  json views = {{"views", json::array({{{"image", "view_001.png"}, {"mediapipe21_xyz", json::array()}}})}};
+  for (int l = 0; l < 21; ++l) {
+    joints["mediapipe21"].push_back({{"xyz", {1.0 * l, 2.0, 3.0}}});
+    views["views"][0]["mediapipe21_xyz"].push_back({1.0 * l, 2.0, 4.0});
+  }
+  const TrueJoints mean_only = parse_true_joints(joints.dump(), "", "truth");
+  EXPECT_TRUE(mean_only.per_view.empty());
+  EXPECT_EQ(mean_only.view("view_001.png")[7], Eigen::Vector3d(7, 2, 3));
+  const TrueJoints both = parse_true_joints(joints.dump(), views.dump(), "truth");
+  EXPECT_EQ(both.view("view_001.png")[7], Eigen::Vector3d(7, 2, 4));
+  EXPECT_EQ(both.view("view_000.png")[7], Eigen::Vector3d(7, 2, 3));  // a view without its own pose
+
+  json short_joints = joints;
+  short_joints["mediapipe21"].erase(3);
+  json bad_xyz = joints;
+  bad_xyz["mediapipe21"][2]["xyz"] = {1.0, 2.0};
+  json no_name = views;
+  no_name["views"][0].erase("image");
+  const std::vector<std::pair<std::string, std::string>> bad = {
+      {"", ""}, {"[1]", ""}, {short_joints.dump(), ""}, {bad_xyz.dump(), ""}, {"{\"mediapipe21\": 5}", ""},
+      {joints.dump(), "{\"views\": [1]}"}, {joints.dump(), no_name.dump()}, {joints.dump(), views.dump().substr(0, 50)}};
+  for (const auto& [a, b] : bad) {
+    try {
+      parse_true_joints(a, b, "subject_03/truth");
+      ADD_FAILURE() << "accepted: " << a.substr(0, 40) << " / " << b.substr(0, 40);
+    } catch (const Error& e) {
+      EXPECT_NE(std::string(e.where()).find("subject_03/truth"), std::string::npos) << e.what();
+    }
+  }
+}
+
+TEST_F(Capture, ReadsBackTheTrueJointsItWrote) {
+  const TrueJoints joints = read_true_joints(*dir_ / "truth");
+  const json file = json::parse(read_file(*dir_ / "truth/joints3d.json"));
+  for (int l = 0; l < 21; ++l) {
+    const auto xyz = file["mediapipe21"][l]["xyz"].get<std::array<double, 3>>();
+    EXPECT_EQ(joints.mean[l], Eigen::Vector3d(xyz[0], xyz[1], xyz[2])) << l;
+  }
+}
+
 TEST_F(Capture, TheSameSeedGivesIdenticalFiles) {
   const fs::path again = scratch("again");
   write_capture(small_capture(), again);

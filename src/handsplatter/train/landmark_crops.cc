@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <map>
+#include <optional>
 #include <numbers>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
@@ -11,7 +13,10 @@
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/file_util.h"
 #include "handsplatter/core/image.h"
+#include "handsplatter/io/colmap_model.h"
+#include "handsplatter/io/mesh_ply.h"
 #include "handsplatter/synth/capture.h"
+#include "handsplatter/synth/ray_mesh.h"
 
 namespace hs::train {
 
@@ -22,6 +27,22 @@ void CropOptions::check() const {
     if (!(value >= 0) || !std::isfinite(value)) throw UsageError("a jitter SD must be finite and >= 0", name);
   }
   if (copies < 1) throw UsageError("at least one crop per hand", "copies");
+  if (tips != "node" && tips != "skin") throw UsageError("the tips are node or skin, not '" + tips + "'", "tips");
+}
+
+std::array<double, 5> tip_extensions_mm(const std::vector<Eigen::Vector3d>& vertices,
+                                        const std::vector<std::array<std::uint32_t, 3>>& faces,
+                                        const std::array<Eigen::Vector3d, 21>& joints, const std::string& where) {
+  static constexpr std::array<const char*, 5> kDigits = {"thumb", "index", "middle", "ring", "small"};
+  std::array<double, 5> out{};
+  for (int d = 0; d < 5; ++d) {
+    const Eigen::Vector3d& dip = joints[4 * d + 3];
+    const Eigen::Vector3d axis = joints[4 * d + 4] - dip;
+    const auto t = nearest_hit(vertices, faces, dip, axis.normalized());
+    if (!t) throw Error(std::string("the ") + kDigits[d] + "'s distal axis meets no face of the mesh", where);
+    out[d] = *t - axis.norm();
+  }
+  return out;
 }
 
 Eigen::Vector2d image_to_crop(const hands::RotatedRect& roi, int size, const Eigen::Vector2d& pixel) {
@@ -54,8 +75,27 @@ std::vector<LandmarkCrop> capture_crops(const std::filesystem::path& capture,
                                         hands::HandLandmarker& landmarker,
                                         const CropOptions& options, std::mt19937_64& rng) {
   options.check();
-  const std::vector<TrueViewLandmarks> truth =
-      read_true_landmarks(capture / "truth" / "landmarks2d.json");
+  const std::filesystem::path truth_dir = capture / "truth";
+  const std::vector<TrueViewLandmarks> truth = read_true_landmarks(truth_dir / "landmarks2d.json");
+  // With skin tips: each view's tips in image pixels, from its own pose and true camera.
+  std::map<std::string, std::array<std::optional<Eigen::Vector2d>, 5>> skin_tips;
+  if (options.tips == "skin") {
+    const TrueJoints joints = read_true_joints(truth_dir);
+    const TriangleMesh mesh = read_mesh_ply(truth_dir / "hand_mesh.ply");
+    std::vector<Eigen::Vector3d> vertices(mesh.vertices.size());
+    for (std::size_t k = 0; k < vertices.size(); ++k) vertices[k] = mesh.vertices[k].cast<double>();
+    const auto extension = tip_extensions_mm(vertices, mesh.faces, joints.mean, (truth_dir / "hand_mesh.ply").string());
+    const ColmapModel cameras = read_colmap_model(truth_dir);
+    for (const auto& [id, image] : cameras.images) {
+      const auto& points = joints.view(image.name);
+      const Camera& camera = cameras.cameras.at(image.camera_id);
+      for (int d = 0; d < 5; ++d) {
+        const Eigen::Vector3d axis = (points[4 * d + 4] - points[4 * d + 3]).normalized();
+        const Eigen::Vector3d in_cam = image.cam_from_world * (points[4 * d + 4] + extension[d] * axis);
+        if (in_cam.z() > 0) skin_tips[image.name][d] = camera.img_from_cam(in_cam);
+      }
+    }
+  }
   std::vector<LandmarkCrop> crops;
   std::vector<float> tensor(static_cast<std::size_t>(options.size) * options.size * 3);
   for (const TrueViewLandmarks& view : truth) {
@@ -72,9 +112,15 @@ std::vector<LandmarkCrop> capture_crops(const std::filesystem::path& capture,
                             hands::BorderMode::kReplicate, tensor);
       hands::tensor_image(tensor, options.size, options.size).convertTo(crop.rgb, CV_8UC3, 255.0);
       for (int l = 0; l < 21; ++l) {
-        if (!view.pixels[l]) continue;
+        std::optional<Eigen::Vector2d> pixel = view.pixels[l];
+        if (options.tips == "skin" && l % 4 == 0 && l > 0) {
+          const auto it = skin_tips.find(view.image);
+          if (it == skin_tips.end()) throw Error("no true camera for " + view.image, truth_dir.string());
+          pixel = it->second[l / 4 - 1];
+        }
+        if (!pixel) continue;
         crop.known[l] = true;
-        crop.xy[l] = image_to_crop(crop.roi, options.size, *view.pixels[l]);
+        crop.xy[l] = image_to_crop(crop.roi, options.size, *pixel);
         // The truth's occlusion already holds a point outside the image (synth/capture.h).
         crop.visible[l] = !view.occluded[l];
       }

@@ -9,7 +9,12 @@
 // replicated). The labels: truth/landmarks2d.json's joint centres (synth/capture.h) mapped from
 // image pixels into crop pixels by the exact inverse of that sampler (corner origin, the centre
 // of crop pixel (i, j) at (i + 0.5, j + 0.5)); a point is visible when it is in the image and
-// no surface hides it.
+// no surface hides it. The fingertips are the rig's tip nodes, or (tips = "skin") where the
+// distal phalanx's axis, DIP (thumb IP) -> tip node, leaves the skin of the posed mesh
+// (truth/hand_mesh.ply): the end of the finger, where a goniometer's distal arm ends and
+// Buchholz's distal segment does, and twice the lever of WebXR's tip nodes, which lie about
+// 11 mm short of it. Each view's point is its own pose's tip moved out along its own distal
+// axis by the mean pose's distance, projected by the true camera; its visibility is the node's.
 //
 // Pure apart from reading the capture and running the models. Deterministic for a seed.
 // Not linked into handsplatter: the training tools (apps/train) use it.
@@ -36,9 +41,10 @@ struct CropOptions {
   double scale = 0.05;             // jitter of the side, SD of its log
   double rotation_deg = 5;         // jitter of the rotation, SD
   int copies = 1;                  // jittered crops per detected hand (the first unjittered)
+  std::string tips = "node";       // the fingertips' labels: node (the rig's) or skin (above)
   void check() const;              // hs::UsageError naming the option
 };
-HS_DESCRIBE(CropOptions, size, shift, scale, rotation_deg, copies)
+HS_DESCRIBE(CropOptions, size, shift, scale, rotation_deg, copies, tips)
 
 struct LandmarkCrop {
   std::string capture, image;      // the capture folder's name and the view's file
@@ -52,6 +58,15 @@ struct LandmarkCrop {
 // Image pixel -> crop pixel for a crop of `roi` sampled into size x size (the inverse of
 // crop_to_tensor's sample positions).
 Eigen::Vector2d image_to_crop(const hands::RotatedRect& roi, int size, const Eigen::Vector2d& pixel);
+
+// How far past each digit's tip node (thumb, index, middle, ring, small) its distal axis
+// leaves the skin, mm, for the 21 points `joints` of the posed mesh (vertices, faces): the
+// first hit of the ray from the DIP (thumb IP) through the node, less the node's distance.
+// Negative where the node lies outside the skin. hs::Error naming `where` and the digit when
+// the ray meets no face.
+std::array<double, 5> tip_extensions_mm(const std::vector<Eigen::Vector3d>& vertices,
+                                        const std::vector<std::array<std::uint32_t, 3>>& faces,
+                                        const std::array<Eigen::Vector3d, 21>& joints, const std::string& where);
 
 // A jittered copy of `roi` (the draws in a fixed order from `rng`).
 hands::RotatedRect jitter_roi(const hands::RotatedRect& roi, const CropOptions& options,

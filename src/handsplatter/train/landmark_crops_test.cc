@@ -14,6 +14,19 @@
 namespace hs::train {
 namespace {
 
+// A small rendered capture (the default hand, 4 views), made once per build tree.
+std::filesystem::path rendered_capture() {
+  const std::filesystem::path dir = std::filesystem::path(HS_TEST_BINARY_DIR) / "train_crops_capture";
+  if (!std::filesystem::exists(dir / "truth" / "landmarks2d.json")) {
+    CaptureOptions capture;
+    capture.views = 4;
+    capture.width = 640;
+    capture.height = 480;
+    write_capture(capture, dir);
+  }
+  return dir;
+}
+
 // Bright 3 x 3 dots on black at known image positions, cropped by the landmark model's own
 // sampler: each dot's intensity-weighted centre in the crop is where image_to_crop puts it.
 TEST(LandmarkCrops, ImageToCropInvertsTheSampler) {
@@ -77,14 +90,7 @@ TEST(LandmarkCrops, JitterIsSeededAndOfTheSizeAsked) {
 // detection's, and the labels lie on the hand MediaPipe found (its own points, mapped into the
 // crop, within a few pixels of the true joint centres that are in view).
 TEST(LandmarkCrops, ACapturesCropsAreLabelledWhereTheHandIs) {
-  const std::filesystem::path dir = std::filesystem::path(HS_TEST_BINARY_DIR) / "train_crops_capture";
-  if (!std::filesystem::exists(dir / "truth" / "landmarks2d.json")) {
-    CaptureOptions capture;
-    capture.views = 4;
-    capture.width = 640;
-    capture.height = 480;
-    write_capture(capture, dir);
-  }
+  const std::filesystem::path dir = rendered_capture();
   hands::HandLandmarker landmarker(hands::HandLandmarkerOptions{});
   CropOptions options;
   options.copies = 2;
@@ -118,6 +124,74 @@ TEST(LandmarkCrops, ACapturesCropsAreLabelledWhereTheHandIs) {
     std::sort(distances.begin(), distances.end());
     EXPECT_LT(distances[distances.size() / 2], 12.0) << "median, crop pixels";
   }
+}
+
+// A straight finger along +x inside a box of skin: the DIP at the origin, the tip node 10 mm
+// out, the skin's end at x = 24: the extension is 14 mm for every digit, negative for a node
+// outside the skin, and an axis that meets no face is an error naming the mesh.
+TEST(LandmarkCrops, TipExtensionIsWhereTheDistalAxisLeavesTheSkin) {
+  std::vector<Eigen::Vector3d> v;
+  for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? 24.0 : -30.0, i & 2 ? 8.0 : -8.0, i & 4 ? 8.0 : -8.0);
+  std::vector<std::array<std::uint32_t, 3>> f;
+  for (const auto& q : std::vector<std::array<std::uint32_t, 4>>{{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
+                                                                  {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}}) {
+    f.push_back({q[0], q[1], q[2]});
+    f.push_back({q[0], q[2], q[3]});
+  }
+  std::array<Eigen::Vector3d, 21> joints;
+  joints.fill(Eigen::Vector3d::Zero());
+  for (int d = 0; d < 5; ++d) {
+    joints[4 * d + 3] = {0, 1.0 * d, 0};
+    joints[4 * d + 4] = {10, 1.0 * d, 0};
+  }
+  for (double e : tip_extensions_mm(v, f, joints, "box")) EXPECT_NEAR(e, 14.0, 1e-9);
+  joints[8] = {30, 1, 0};  // the index's node past the skin
+  EXPECT_NEAR(tip_extensions_mm(v, f, joints, "box")[1], -6.0, 1e-9);
+  joints[8] = {0, 1, 20};  // pointing out of the box's top at z = 8: still a hit
+  EXPECT_NEAR(tip_extensions_mm(v, f, joints, "box")[1], 8.0 - 20.0, 1e-9);
+  try {
+    tip_extensions_mm(v, {}, joints, "box.ply");
+    FAIL() << "no faces, no hit";
+  } catch (const Error& e) {
+    EXPECT_NE(std::string(e.what()).find("box.ply"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("thumb"), std::string::npos) << e.what();
+  }
+  CropOptions options;
+  options.tips = "pad";
+  EXPECT_THROW(options.check(), UsageError);
+}
+
+// On a rendered capture the skin tips lie on the image line from each DIP through its node's
+// label (the projection of a 3-D line), beyond the node, and the other 16 labels are the nodes'.
+TEST(LandmarkCrops, SkinTipsLieOnTheDistalAxisBeyondTheNode) {
+  const std::filesystem::path dir = rendered_capture();
+  hands::HandLandmarker landmarker(hands::HandLandmarkerOptions{});
+  CropOptions node, skin;
+  skin.tips = "skin";
+  std::mt19937_64 a(11), b(11);
+  const auto nodes = capture_crops(dir, landmarker, node, a);
+  const auto skins = capture_crops(dir, landmarker, skin, b);
+  ASSERT_GE(nodes.size(), 2u);
+  ASSERT_EQ(nodes.size(), skins.size());
+  int checked = 0;
+  for (std::size_t k = 0; k < nodes.size(); ++k) {
+    for (int l = 0; l < 21; ++l) {
+      if (l % 4 == 0 && l > 0) continue;
+      EXPECT_EQ(nodes[k].xy[l], skins[k].xy[l]) << k << " " << l;
+    }
+    for (int d = 0; d < 5; ++d) {
+      const int dip = 4 * d + 3, tip = 4 * d + 4;
+      if (!nodes[k].known[tip] || !skins[k].known[tip]) continue;
+      const Eigen::Vector2d axis = nodes[k].xy[tip] - nodes[k].xy[dip], out = skins[k].xy[tip] - nodes[k].xy[dip];
+      if (axis.norm() < 3) continue;  // seen end-on
+      const double across = (axis.x() * out.y() - axis.y() * out.x()) / axis.norm();
+      EXPECT_LT(std::abs(across), 0.05 * axis.norm() + 0.1) << k << " digit " << d;
+      EXPECT_GT(out.dot(axis) / axis.squaredNorm(), 1.2) << "beyond the node, " << k << " digit " << d;
+      EXPECT_EQ(nodes[k].visible[tip], skins[k].visible[tip]);
+      ++checked;
+    }
+  }
+  EXPECT_GE(checked, 8);
 }
 
 }  // namespace
