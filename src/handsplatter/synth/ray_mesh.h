@@ -4,7 +4,10 @@
 //
 //   std::optional<double> t = nearest_hit(vertices, faces, origin, direction);  // origin + t dir
 //
-// Both faces' sides count (a ray from inside the hand leaves through its skin). Pure; no state.
+// Faces are counter-clockwise seen from outside (io/mesh_ply.h). By default both sides count;
+// kLeaving counts only faces the ray leaves through (its direction along the outward normal):
+// from inside one finger, where the posed mesh lets a fingertip sink into the palm or a thumb
+// cross a finger, the finger's own skin rather than the palm's or thumb's. Pure; no state.
 #pragma once
 
 #include <Eigen/Core>
@@ -15,10 +18,14 @@
 
 namespace hs {
 
-// The smallest t > 0 at which origin + t direction lies on a face, or nullopt when it meets
-// none. t is in units of |direction|; a ray in a face's plane does not hit it.
+enum class FaceSide { kAny, kLeaving };
+
+// The smallest t > 0 at which origin + t direction lies on a face (of the side asked), or
+// nullopt when it meets none. t is in units of |direction|; a ray in a face's plane does not
+// hit it.
 std::optional<double> nearest_hit(const std::vector<Eigen::Vector3d>& vertices,
                                   const std::vector<std::array<std::uint32_t, 3>>& faces,
-                                  const Eigen::Vector3d& origin, const Eigen::Vector3d& direction);
+                                  const Eigen::Vector3d& origin, const Eigen::Vector3d& direction,
+                                  FaceSide side = FaceSide::kAny);
 
 }  // namespace hs

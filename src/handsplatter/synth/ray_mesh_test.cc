@@ -7,7 +7,7 @@
 namespace hs {
 namespace {
 
-// The cube [0, 1]^3 as 12 triangles.
+// The cube [0, 1]^3 as 12 triangles, counter-clockwise seen from outside.
 struct Cube {
   std::vector<Eigen::Vector3d> v;
   std::vector<std::array<std::uint32_t, 3>> f;
@@ -17,8 +17,12 @@ struct Cube {
     const std::array<std::array<std::uint32_t, 4>, 6> quads = {{{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
                                                                  {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}}};
     for (const auto& q : quads) {
-      f.push_back({q[0], q[1], q[2]});
-      f.push_back({q[0], q[2], q[3]});
+      for (std::array<std::uint32_t, 3> t : {std::array{q[0], q[1], q[2]}, std::array{q[0], q[2], q[3]}}) {
+        // Counter-clockwise seen from outside: the normal points away from the centre.
+        const Eigen::Vector3d n = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]);
+        if (n.dot(v[t[0]] - Eigen::Vector3d(0.5, 0.5, 0.5)) < 0) std::swap(t[1], t[2]);
+        f.push_back(t);
+      }
     }
   }
 };
@@ -46,6 +50,23 @@ TEST(RayMesh, FromOutsideTheNearFaceAndMisses) {
   EXPECT_FALSE(nearest_hit(cube.v, cube.f, {-2, 0.3, 0.6}, {-1, 0, 0}));   // pointing away
   EXPECT_FALSE(nearest_hit(cube.v, cube.f, {-2, 1.5, 0.6}, {1, 0, 0}));    // passing beside
   EXPECT_FALSE(nearest_hit(cube.v, {}, {0.5, 0.5, 0.5}, {1, 0, 0}));       // no faces
+  // Leaving faces only: from outside the near face is entered, so the far one is the hit.
+  const auto out = nearest_hit(cube.v, cube.f, {-2, 0.3, 0.6}, {2, 0, 0}, FaceSide::kLeaving);
+  ASSERT_TRUE(out);
+  EXPECT_NEAR(*out, 1.5, 1e-12);
+}
+
+// Every face of the cube is counter-clockwise seen from outside, so from the centre every ray's
+// first hit is a face it leaves, and kLeaving agrees with kAny.
+TEST(RayMesh, FromInsideTheFirstHitIsOneTheRayLeaves) {
+  const Cube cube;
+  std::mt19937_64 rng(6);
+  std::normal_distribution<double> unit(0, 1);
+  for (int k = 0; k < 50; ++k) {
+    const Eigen::Vector3d d(unit(rng), unit(rng), unit(rng));
+    EXPECT_EQ(nearest_hit(cube.v, cube.f, {0.5, 0.5, 0.5}, d),
+              nearest_hit(cube.v, cube.f, {0.5, 0.5, 0.5}, d, FaceSide::kLeaving));
+  }
 }
 
 }  // namespace

@@ -38,7 +38,8 @@ std::array<double, 5> tip_extensions_mm(const std::vector<Eigen::Vector3d>& vert
   for (int d = 0; d < 5; ++d) {
     const Eigen::Vector3d& dip = joints[4 * d + 3];
     const Eigen::Vector3d axis = joints[4 * d + 4] - dip;
-    const auto t = nearest_hit(vertices, faces, dip, axis.normalized());
+    // Leaving faces only: a fist's fingertips sink into the palm, and its thumb crosses them.
+    const auto t = nearest_hit(vertices, faces, dip, axis.normalized(), FaceSide::kLeaving);
     if (!t) throw Error(std::string("the ") + kDigits[d] + "'s distal axis meets no face of the mesh", where);
     out[d] = *t - axis.norm();
   }

@@ -61,7 +61,8 @@ Eigen::Vector2d image_to_crop(const hands::RotatedRect& roi, int size, const Eig
 
 // How far past each digit's tip node (thumb, index, middle, ring, small) its distal axis
 // leaves the skin, mm, for the 21 points `joints` of the posed mesh (vertices, faces): the
-// first hit of the ray from the DIP (thumb IP) through the node, less the node's distance.
+// first face the ray from the DIP (thumb IP) through the node leaves through (not one it
+// enters: the palm or the thumb where a fist's fingers sink into them), less the node's distance.
 // Negative where the node lies outside the skin. hs::Error naming `where` and the digit when
 // the ray meets no face.
 std::array<double, 5> tip_extensions_mm(const std::vector<Eigen::Vector3d>& vertices,
