@@ -27,7 +27,8 @@ struct Cube {
   }
 };
 
-// From the centre every ray leaves where the slab bound says: t = min over axes of 0.5 / |d_i|.
+// From the centre every ray leaves where the slab bound says: t = min over axes of 0.5 / |d_i|;
+// that first hit is a face the ray leaves, so kLeaving finds the same.
 TEST(RayMesh, FromInsideTheRayLeavesWhereTheSlabsSay) {
   const Cube cube;
   std::mt19937_64 rng(5);
@@ -39,6 +40,7 @@ TEST(RayMesh, FromInsideTheRayLeavesWhereTheSlabsSay) {
     const auto t = nearest_hit(cube.v, cube.f, {0.5, 0.5, 0.5}, d);
     ASSERT_TRUE(t) << d.transpose();
     EXPECT_NEAR(*t, want, 1e-9) << d.transpose();
+    EXPECT_EQ(t, nearest_hit(cube.v, cube.f, {0.5, 0.5, 0.5}, d, FaceSide::kLeaving));
   }
 }
 
@@ -54,19 +56,6 @@ TEST(RayMesh, FromOutsideTheNearFaceAndMisses) {
   const auto out = nearest_hit(cube.v, cube.f, {-2, 0.3, 0.6}, {2, 0, 0}, FaceSide::kLeaving);
   ASSERT_TRUE(out);
   EXPECT_NEAR(*out, 1.5, 1e-12);
-}
-
-// Every face of the cube is counter-clockwise seen from outside, so from the centre every ray's
-// first hit is a face it leaves, and kLeaving agrees with kAny.
-TEST(RayMesh, FromInsideTheFirstHitIsOneTheRayLeaves) {
-  const Cube cube;
-  std::mt19937_64 rng(6);
-  std::normal_distribution<double> unit(0, 1);
-  for (int k = 0; k < 50; ++k) {
-    const Eigen::Vector3d d(unit(rng), unit(rng), unit(rng));
-    EXPECT_EQ(nearest_hit(cube.v, cube.f, {0.5, 0.5, 0.5}, d),
-              nearest_hit(cube.v, cube.f, {0.5, 0.5, 0.5}, d, FaceSide::kLeaving));
-  }
 }
 
 }  // namespace
