@@ -4,8 +4,8 @@
 #include <cmath>
 #include <cstdio>
 #include <map>
-#include <optional>
 #include <numbers>
+#include <optional>
 #include <nlohmann/json.hpp>
 #include <opencv2/imgcodecs.hpp>
 #include <opencv2/imgproc.hpp>
@@ -90,10 +90,11 @@ std::vector<LandmarkCrop> capture_crops(const std::filesystem::path& capture,
     for (const auto& [id, image] : cameras.images) {
       const auto& points = joints.view(image.name);
       const Camera& camera = cameras.cameras.at(image.camera_id);
+      auto& tips = skin_tips[image.name];  // a view whose tips are all behind the camera has none
       for (int d = 0; d < 5; ++d) {
         const Eigen::Vector3d axis = (points[4 * d + 4] - points[4 * d + 3]).normalized();
         const Eigen::Vector3d in_cam = image.cam_from_world * (points[4 * d + 4] + extension[d] * axis);
-        if (in_cam.z() > 0) skin_tips[image.name][d] = camera.img_from_cam(in_cam);
+        if (in_cam.z() > 0) tips[d] = camera.img_from_cam(in_cam);
       }
     }
   }
