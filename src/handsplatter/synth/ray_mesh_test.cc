@@ -4,6 +4,8 @@
 
 #include <random>
 
+#include "handsplatter/synth/test_mesh.h"
+
 namespace hs {
 namespace {
 
@@ -11,20 +13,7 @@ namespace {
 struct Cube {
   std::vector<Eigen::Vector3d> v;
   std::vector<std::array<std::uint32_t, 3>> f;
-  Cube() {
-    for (int i = 0; i < 8; ++i) v.emplace_back(i & 1, (i >> 1) & 1, (i >> 2) & 1);
-    // Each face by its four corners in order around it.
-    const std::array<std::array<std::uint32_t, 4>, 6> quads = {{{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
-                                                                 {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}}};
-    for (const auto& q : quads) {
-      for (std::array<std::uint32_t, 3> t : {std::array{q[0], q[1], q[2]}, std::array{q[0], q[2], q[3]}}) {
-        // Counter-clockwise seen from outside: the normal points away from the centre.
-        const Eigen::Vector3d n = (v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]);
-        if (n.dot(v[t[0]] - Eigen::Vector3d(0.5, 0.5, 0.5)) < 0) std::swap(t[1], t[2]);
-        f.push_back(t);
-      }
-    }
-  }
+  Cube() { testing::add_box({0, 0, 0}, {1, 1, 1}, v, f); }
 };
 
 // From the centre every ray leaves where the slab bound says: t = min over axes of 0.5 / |d_i|;

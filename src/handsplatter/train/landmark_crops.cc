@@ -105,6 +105,12 @@ std::vector<LandmarkCrop> capture_crops(const std::filesystem::path& capture,
     const std::vector<hands::Hand> found = landmarker.detect(rgb);
     if (found.empty()) continue;
     const hands::RotatedRect detected = hands::roi_from_rect(found.front().roi, rgb.cols, rgb.rows);
+    auto pixels = view.pixels;
+    if (options.tips == "skin") {
+      const auto it = skin_tips.find(view.image);
+      if (it == skin_tips.end()) throw Error("no true camera for " + view.image, truth_dir.string());
+      for (int d = 0; d < 5; ++d) pixels[4 * d + 4] = it->second[d];
+    }
     for (int copy = 0; copy < options.copies; ++copy) {
       LandmarkCrop crop;
       crop.capture = capture.filename().string();
@@ -114,15 +120,9 @@ std::vector<LandmarkCrop> capture_crops(const std::filesystem::path& capture,
                             hands::BorderMode::kReplicate, tensor);
       hands::tensor_image(tensor, options.size, options.size).convertTo(crop.rgb, CV_8UC3, 255.0);
       for (int l = 0; l < 21; ++l) {
-        std::optional<Eigen::Vector2d> pixel = view.pixels[l];
-        if (options.tips == "skin" && l % 4 == 0 && l > 0) {
-          const auto it = skin_tips.find(view.image);
-          if (it == skin_tips.end()) throw Error("no true camera for " + view.image, truth_dir.string());
-          pixel = it->second[l / 4 - 1];
-        }
-        if (!pixel) continue;
+        if (!pixels[l]) continue;
         crop.known[l] = true;
-        crop.xy[l] = image_to_crop(crop.roi, options.size, *pixel);
+        crop.xy[l] = image_to_crop(crop.roi, options.size, *pixels[l]);
         // The truth's occlusion already holds a point outside the image (synth/capture.h).
         crop.visible[l] = !view.occluded[l];
       }

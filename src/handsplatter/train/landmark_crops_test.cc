@@ -10,6 +10,7 @@
 #include "handsplatter/core/error.h"
 #include "handsplatter/core/image.h"
 #include "handsplatter/synth/capture.h"
+#include "handsplatter/synth/test_mesh.h"
 
 namespace hs::train {
 namespace {
@@ -126,22 +127,6 @@ TEST(LandmarkCrops, ACapturesCropsAreLabelledWhereTheHandIs) {
   }
 }
 
-// A box [lo, hi] appended to a mesh as 12 triangles, counter-clockwise seen from outside.
-void add_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::vector<Eigen::Vector3d>& v,
-             std::vector<std::array<std::uint32_t, 3>>& f) {
-  const auto base = static_cast<std::uint32_t>(v.size());
-  for (int i = 0; i < 8; ++i) v.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(), i & 4 ? hi.z() : lo.z());
-  const Eigen::Vector3d centre = (lo + hi) / 2;
-  for (const auto& q : std::vector<std::array<std::uint32_t, 4>>{{0, 1, 3, 2}, {4, 6, 7, 5}, {0, 4, 5, 1},
-                                                                  {2, 3, 7, 6}, {0, 2, 6, 4}, {1, 5, 7, 3}}) {
-    for (std::array<std::uint32_t, 3> t : {std::array{q[0], q[1], q[2]}, std::array{q[0], q[2], q[3]}}) {
-      for (auto& i : t) i += base;
-      if ((v[t[1]] - v[t[0]]).cross(v[t[2]] - v[t[0]]).dot(v[t[0]] - centre) < 0) std::swap(t[1], t[2]);
-      f.push_back(t);
-    }
-  }
-}
-
 // A straight finger along +x inside a box of skin: the DIP at the origin, the tip node 10 mm
 // out, the skin's end at x = 24: the extension is 14 mm for every digit, negative for a node
 // outside the skin, the same with a palm the fingertips sink into (a second box from x = 15,
@@ -149,7 +134,7 @@ void add_box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, std::vector<E
 TEST(LandmarkCrops, TipExtensionIsWhereTheDistalAxisLeavesTheSkin) {
   std::vector<Eigen::Vector3d> v;
   std::vector<std::array<std::uint32_t, 3>> f;
-  add_box({-30, -8, -8}, {24, 8, 8}, v, f);
+  testing::add_box({-30, -8, -8}, {24, 8, 8}, v, f);
   std::array<Eigen::Vector3d, 21> joints;
   joints.fill(Eigen::Vector3d::Zero());
   for (int d = 0; d < 5; ++d) {
@@ -164,7 +149,7 @@ TEST(LandmarkCrops, TipExtensionIsWhereTheDistalAxisLeavesTheSkin) {
   joints[8] = {10, 1, 0};
   std::vector<Eigen::Vector3d> palm_v = v;
   std::vector<std::array<std::uint32_t, 3>> palm_f = f;
-  add_box({15, -20, -20}, {80, 20, 20}, palm_v, palm_f);
+  testing::add_box({15, -20, -20}, {80, 20, 20}, palm_v, palm_f);
   for (double e : tip_extensions_mm(palm_v, palm_f, joints, "fist")) EXPECT_NEAR(e, 14.0, 1e-9);
   try {
     tip_extensions_mm(v, {}, joints, "box.ply");
