@@ -35,10 +35,12 @@ render clinic --n 20 --seed 7 --size 960x720 --samples 3 --realism clinic --anat
 render random --n 24 --seed 301 --size 960x720 --samples 2 --realism clinic --anatomy random --mix random \
   --pose-spread 10 --views 12
 
+# The fingertips are labelled where each distal phalanx's axis leaves the skin (--tips skin), not
+# at the rig's tip nodes: data/models/README.md, "Why the fingertips are at the end of the finger".
 crops() {  # crops NAME SEED COPIES CAPTURE...
   local out="$work/crops_$1" seed=$2 copies=$3; shift 3
   rm -rf "$out"
-  "$build/tools/landmark_crops" "$out" "$@" --seed "$seed" --copies "$copies" | tail -n 1
+  "$build/tools/landmark_crops" "$out" "$@" --seed "$seed" --copies "$copies" --tips skin | tail -n 1
 }
 c="$work/clinic"
 # Subjects 17-20 of the clinic cohort are the validation set (same hand, subjects never trained on).
