@@ -93,7 +93,7 @@ int tune_main(int argc, char** argv) {
   app.add_option("--hidden-weight", options.hidden_weight)->capture_default_str();
   app.add_option("--z-weight", options.z_weight)->capture_default_str();
   app.add_option("--distill-weight", options.distill_weight)->capture_default_str();
-  app.add_option("--base-tips", options.base_tips, "Keep the base model's fingertips (true) instead of training the rig's tip nodes (false)")->capture_default_str();
+  app.add_option("--base-tips", options.base_tips, "Keep the base model's fingertips (true) instead of training the crops' tip labels (false)")->capture_default_str();
   app.add_flag("--from-scratch", options.from_scratch,
                "Train the whole network (--part net) from random weights instead of MediaPipe's: the ablation");
   app.add_option("--seed", options.seed)->capture_default_str();

@@ -99,11 +99,11 @@ struct TuneOptions {
   double hidden_weight = 0.5;     // a hidden point's weight against a visible one's
   double z_weight = 0.1;          // depth distillation against the points' loss
   double distill_weight = 1;      // the other heads' distillation (tail)
-  // Keep MediaPipe's fingertips (the end of the finger's skin) instead of learning the rig's tip
-  // nodes. Off: a tip only gives the distal phalanx its direction, and with MediaPipe's tip
-  // beside a moved DIP that direction turned (the training hand's validation subjects: DIP MAE
-  // 15.4 deg with the base's tips against 10.9 with the rig's; BENCHMARKS "Landmarks at the
-  // joints").
+  // Keep MediaPipe's fingertips instead of learning the crops' tip labels (the rig's tip nodes or,
+  // `landmark_crops --tips skin`, the end of the distal axis on the skin). Off: a tip only gives
+  // the distal phalanx its direction, and with MediaPipe's tip beside a moved DIP that direction
+  // turned (the training hand's validation subjects: DIP MAE 15.4 deg with the base's tips
+  // against 10.9 with the rig's; BENCHMARKS "Landmarks at the joints").
   bool base_tips = false;
   // net only: the same graph, data and losses from random weights (seeded; He-normal, each
   // residual branch's last convolution zero, the landmark biases at the crop's centre), with
